@@ -24,8 +24,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+from numba import njit
+
 from smoothflight.control.manual import Sticks
-from smoothflight.control.pid import PidLimits, PidState, pid_step
+from smoothflight.control.pid import STATE_SIZE, PidGains, PidLimits, pid_update
 from smoothflight.control.schedule import GainTable, SchedulerState, schedule_step
 
 U, V, W, P, Q, R, PHI, THETA, PSI, A1, B1, OMEGA, X, Y, Z = range(15)
@@ -33,12 +36,24 @@ U, V, W, P, Q, R, PHI, THETA, PSI, A1, B1, OMEGA, X, Y, Z = range(15)
 
 LOOPS = ("pos_n", "pos_e", "vel_n", "vel_e", "roll", "pitch", "alt", "climb", "yaw", "gov")
 """The PID array, in the order of every gain set."""
+POS_N, POS_E, VEL_N, VEL_E, ROLL, PITCH, ALT, CLIMB, YAW, GOV = range(len(LOOPS))
 
 _new = tuple.__new__
 """Builds the Sticks from a tuple without its keyword-parsing ``__new__`` (twice as fast)."""
 
 GROUND_MODES = frozenset({0, 1, 2})
 """Off, Ground, Runup: the vehicle sits on the ground with the ground sticks applied."""
+
+FLY, GROUND_HOLD, MANUAL = 0, 1, 2
+"""What the cascade does this tick: fly; hold the ground sticks (the governor flies); pass the
+pilot's sticks (every loop tracks)."""
+
+(COL_TRIM, LON_TRIM, LAT_TRIM, PED_TRIM, THR_TRIM, PHI_TRIM, THETA_TRIM, OMEGA_C, PED_PER_COL, H, G,
+ YAW_RATE_FF_MAX) = range(12)
+"""The cascade's constants, in the order of ``AutopilotState.constants``."""
+
+OUT_COL, OUT_LON, OUT_LAT, OUT_PED, OUT_THR, OUT_PHI_REF, OUT_THETA_REF, OUT_VN, OUT_VE, OUT_VD = range(10)
+"""What one cascade tick writes: the sticks applied, the attitude references, the NED velocity."""
 
 
 @dataclass(frozen=True)
@@ -69,58 +84,67 @@ class AutopilotConfig:
 
 
 class AutopilotState:
-    """PID states, scheduler state, the attitude references and NED velocity of the last tick, the
-    last ψ_fsm."""
+    """The PID state rows (``LOOPS`` × ``pid.STATE_SIZE``), the scheduler state and the gains in
+    force as an array, the attitude references and NED velocity of the last tick, the last ψ_fsm."""
 
-    __slots__ = ("phi_ref", "pids", "psi_fsm", "psi_ref", "schedule", "theta_ref", "v_d", "v_e", "v_n")
+    __slots__ = (
+        "constants", "gains", "gains_source", "limits", "out", "phi_ref", "pids", "psi_fsm", "psi_ref",
+        "schedule", "theta_ref", "v_d", "v_e", "v_n",
+    )
 
     def __init__(self, config: AutopilotConfig, m0: int = 0) -> None:
         self.schedule = SchedulerState(config.table, m0)
-        self.pids = tuple(PidState() for _ in LOOPS)
-        self.phi_ref = config.trim.phi_rad
-        self.theta_ref = config.trim.theta_rad
+        self.pids = np.zeros((len(LOOPS), STATE_SIZE))
+        self.gains_source: tuple[PidGains, ...] = self.schedule.current
+        self.gains = np.array(self.gains_source, dtype=np.float64)
+        self.limits = np.array([(lim.u_min, lim.u_max, lim.tt_s) for lim in config.limits], dtype=np.float64)
+        trim = config.trim
+        self.constants = np.array(
+            (*trim.sticks, trim.phi_rad, trim.theta_rad, trim.omega_radps, trim.ped_per_col, config.h_s,
+             config.g_mps2, config.yaw_rate_ff_max_radps),
+            dtype=np.float64,
+        )
+        self.out = np.zeros(OUT_VD + 1)
+        self.phi_ref = trim.phi_rad
+        self.theta_ref = trim.theta_rad
         self.psi_ref = 0.0
         self.psi_fsm: float | None = None
         self.v_n = self.v_e = self.v_d = 0.0
 
 
+@njit("float64(float64)", cache=True)
 def wrap_pi(angle: float) -> float:
     """``angle`` wrapped to [−π, π)."""
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
-def autopilot_step(
-    config: AutopilotConfig,
-    state: AutopilotState,
-    x_fsm: tuple[float, float, float],
-    v_fsm: tuple[float, float, float],
-    psi_fsm: float,
-    m0: int,
-    x: list[float],
-    m_a: int = 1,
-    sticks_man: Sticks | None = None,
-) -> Sticks:
-    """One tick (Ts = h_s): the inputs δ for the FSM output and the state ``x`` (plain floats).
+@njit(cache=True, inline="always")
+def _loop(pids, gains, limits, j, h, r, y, ff, rate, measured_rate, track, tracking):
+    """Loop ``j`` of the PID array, with its gains and limits rows."""
+    return pid_update(
+        pids[j], gains[j, 0], gains[j, 1], gains[j, 2], gains[j, 3], limits[j, 0], limits[j, 1],
+        limits[j, 2], h, r, y, ff, rate, measured_rate, track, tracking,
+    )
 
-    With m_a = 0 the pilot's ``sticks_man`` pass through and every loop tracks them. The attitude
-    references computed are left in ``state.phi_ref``, ``state.theta_ref``, ``state.psi_ref``, the
-    body velocity rotated to NED in ``state.v_n``, ``state.v_e``, ``state.v_d`` (the vehicle's
-    report to the FSM uses the same rotation).
+
+_CASCADE_SIGNATURE = (
+    "void(float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[::1], float64[::1], "
+    + "float64, " * 8 + "int64, " + "float64, " * 5 + "float64[::1])"
+)
+"""One compiled version: the numbers of the FSM output, ints or floats, are converted to float64."""
+
+
+@njit(_CASCADE_SIGNATURE, cache=True)
+def cascade(
+    pids, gains, limits, c, x, x_n, x_e, x_d, v_n_fsm, v_e_fsm, v_d_fsm, psi_fsm, psi_fsm_last, hold,
+    hold_col, hold_lon, hold_lat, hold_ped, hold_t, out,
+):
+    """One tick of the cascade (module docstring) on the state array ``x``; writes ``out``.
+
+    ``c`` holds the constants (``COL_TRIM`` …), ``hold`` is FLY, GROUND_HOLD or MANUAL with the
+    sticks held; ``psi_fsm_last`` is the previous tick's ψ_fsm (the heading-rate feed-forward).
     """
-    h = config.h_s
-    g = config.g_mps2
-    trim = config.trim
-    lim = config.limits
-    pids = state.pids
-    gains = schedule_step(config.table, state.schedule, m0, h)
-    manual = m_a == 0
-    if manual:
-        hold = sticks_man
-    elif m0 in GROUND_MODES:
-        hold = config.ground
-    else:
-        hold = None
-
+    h, g = c[H], c[G]
     u, v, w, p, q, r, phi, theta, psi = x[U], x[V], x[W], x[P], x[Q], x[R], x[PHI], x[THETA], x[PSI]
     cf, sf = math.cos(phi), math.sin(phi)
     ct, st = math.cos(theta), math.sin(theta)
@@ -133,52 +157,85 @@ def autopilot_step(
     theta_dot = q * cf - r * sf
     psi_dot = (q * sf + r * cf) / ct
 
-    # What each loop follows while it does not fly (None: it flies).
-    if hold is None:
-        f_vn = f_ve = f_an = f_ae = f_lat = f_lon = f_climb = f_col = f_ped = None
-    else:
-        a_fwd = -g * (theta - trim.theta_rad)
-        a_right = g * (phi - trim.phi_rad)
-        f_vn, f_ve = v_n, v_e
-        f_an, f_ae = cp * a_fwd - sp * a_right, sp * a_fwd + cp * a_right
-        f_lat, f_lon, f_climb, f_col, f_ped = hold.lat, hold.lon, -v_d, hold.col, hold.ped
-    col_trim, lon_trim, lat_trim, ped_trim, thr_trim = trim.sticks
+    # What each loop follows while it does not fly: the outer loops what their inner loops
+    # measure, the actuator loops the sticks held.
+    held = hold != FLY
+    a_fwd = -g * (theta - c[THETA_TRIM])
+    a_right = g * (phi - c[PHI_TRIM])
+    f_an, f_ae = cp * a_fwd - sp * a_right, sp * a_fwd + cp * a_right
 
     # Horizontal: position → velocity → acceleration (NED), then attitude in the heading frame.
-    vc_n = pid_step(pids[0], gains[0], lim[0], h, x_fsm[0], x[X], v_fsm[0], None, f_vn)
-    vc_e = pid_step(pids[1], gains[1], lim[1], h, x_fsm[1], x[Y], v_fsm[1], None, f_ve)
-    a_n = pid_step(pids[2], gains[2], lim[2], h, vc_n, v_n, 0.0, None, f_an)
-    a_e = pid_step(pids[3], gains[3], lim[3], h, vc_e, v_e, 0.0, None, f_ae)
-    phi_ref = trim.phi_rad + (cp * a_e - sp * a_n) / g
-    theta_ref = trim.theta_rad - (cp * a_n + sp * a_e) / g
-    lat = pid_step(pids[4], gains[4], lim[4], h, phi_ref, phi, lat_trim, phi_dot, f_lat)
-    lon = pid_step(pids[5], gains[5], lim[5], h, theta_ref, theta, lon_trim, theta_dot, f_lon)
+    vc_n = _loop(pids, gains, limits, POS_N, h, x_n, x[X], v_n_fsm, 0.0, False, v_n, held)
+    vc_e = _loop(pids, gains, limits, POS_E, h, x_e, x[Y], v_e_fsm, 0.0, False, v_e, held)
+    a_n = _loop(pids, gains, limits, VEL_N, h, vc_n, v_n, 0.0, 0.0, False, f_an, held)
+    a_e = _loop(pids, gains, limits, VEL_E, h, vc_e, v_e, 0.0, 0.0, False, f_ae, held)
+    phi_ref = c[PHI_TRIM] + (cp * a_e - sp * a_n) / g
+    theta_ref = c[THETA_TRIM] - (cp * a_n + sp * a_e) / g
+    lat = _loop(pids, gains, limits, ROLL, h, phi_ref, phi, c[LAT_TRIM], phi_dot, True, hold_lat, held)
+    lon = _loop(pids, gains, limits, PITCH, h, theta_ref, theta, c[LON_TRIM], theta_dot, True, hold_lon, held)
 
     # Vertical: altitude → climb rate → collective (climb = −v_d, so every loop gain is positive).
-    climb_cmd = pid_step(pids[6], gains[6], lim[6], h, -x_fsm[2], -x[Z], -v_fsm[2], None, f_climb)
-    col = pid_step(pids[7], gains[7], lim[7], h, climb_cmd, -v_d, col_trim, None, f_col)
+    climb_cmd = _loop(pids, gains, limits, ALT, h, -x_d, -x[Z], -v_d_fsm, 0.0, False, -v_d, held)
+    col = _loop(pids, gains, limits, CLIMB, h, climb_cmd, -v_d, c[COL_TRIM], 0.0, False, hold_col, held)
 
     # Heading: wrapped error; trim, collective and heading-rate feed-forward on the pedal.
+    rate_max = c[YAW_RATE_FF_MAX]
+    rate_ff = min(max(wrap_pi(psi_fsm - psi_fsm_last) / h, -rate_max), rate_max)
+    ped_ff = c[PED_TRIM] + c[PED_PER_COL] * (col - c[COL_TRIM]) + gains[YAW, 0] * gains[YAW, 2] * rate_ff
+    psi_r = psi + wrap_pi(psi_fsm - psi)
+    ped = _loop(pids, gains, limits, YAW, h, psi_r, psi, ped_ff, psi_dot, True, hold_ped, held)
+
+    thr = _loop(pids, gains, limits, GOV, h, c[OMEGA_C], x[OMEGA], c[THR_TRIM], 0.0, False, hold_t,
+                hold == MANUAL)
+
+    if held:
+        col, lon, lat, ped = hold_col, hold_lon, hold_lat, hold_ped
+    if hold == MANUAL:
+        thr = hold_t
+    out[OUT_COL], out[OUT_LON], out[OUT_LAT], out[OUT_PED], out[OUT_THR] = col, lon, lat, ped, thr
+    out[OUT_PHI_REF], out[OUT_THETA_REF] = phi_ref, theta_ref
+    out[OUT_VN], out[OUT_VE], out[OUT_VD] = v_n, v_e, v_d
+
+
+def autopilot_step(
+    config: AutopilotConfig,
+    state: AutopilotState,
+    x_fsm: tuple[float, float, float],
+    v_fsm: tuple[float, float, float],
+    psi_fsm: float,
+    m0: int,
+    x: np.ndarray | list[float],
+    m_a: int = 1,
+    sticks_man: Sticks | None = None,
+) -> Sticks:
+    """One tick (Ts = h_s): the inputs δ for the FSM output and the state ``x``.
+
+    With m_a = 0 the pilot's ``sticks_man`` pass through and every loop tracks them. The attitude
+    references computed are left in ``state.phi_ref``, ``state.theta_ref``, ``state.psi_ref``, the
+    body velocity rotated to NED in ``state.v_n``, ``state.v_e``, ``state.v_d`` (the vehicle's
+    report to the FSM uses the same rotation).
+    """
+    gains = schedule_step(config.table, state.schedule, m0, config.h_s)
+    if gains is not state.gains_source:
+        state.gains_source = gains
+        state.gains = np.array(gains, dtype=np.float64)
+    if m_a == 0:
+        hold, held = MANUAL, sticks_man
+    elif m0 in GROUND_MODES:
+        hold, held = GROUND_HOLD, config.ground
+    else:
+        hold, held = FLY, config.ground
     if state.psi_fsm is None:
         state.psi_fsm = psi_fsm
-    rate_ff = wrap_pi(psi_fsm - state.psi_fsm) / h
-    rate_max = config.yaw_rate_ff_max_radps
-    rate_ff = -rate_max if rate_ff < -rate_max else rate_max if rate_ff > rate_max else rate_ff
-    state.psi_fsm = psi_fsm
-    yaw_gains = gains[8]
-    ped_ff = ped_trim + trim.ped_per_col * (col - col_trim) + yaw_gains.kp * yaw_gains.td_s * rate_ff
-    psi_r = psi + wrap_pi(psi_fsm - psi)
-    ped = pid_step(pids[8], yaw_gains, lim[8], h, psi_r, psi, ped_ff, psi_dot, f_ped)
-
-    f_thr = sticks_man.t if manual else None
-    thr = pid_step(pids[9], gains[9], lim[9], h, trim.omega_radps, x[OMEGA], thr_trim, None, f_thr)
-
-    state.phi_ref = phi_ref
-    state.theta_ref = theta_ref
-    state.psi_ref = psi_fsm
-    state.v_n, state.v_e, state.v_d = v_n, v_e, v_d
-    if manual:
+    if not isinstance(x, np.ndarray):
+        x = np.asarray(x, dtype=np.float64)
+    out = state.out
+    cascade(
+        state.pids, state.gains, state.limits, state.constants, x, *x_fsm, *v_fsm, psi_fsm, state.psi_fsm,
+        hold, *held, out,
+    )
+    col, lon, lat, ped, thr, state.phi_ref, state.theta_ref, state.v_n, state.v_e, state.v_d = out.tolist()
+    state.psi_fsm = state.psi_ref = psi_fsm
+    if hold == MANUAL:
         return sticks_man
-    if hold is not None:
-        return _new(Sticks, (hold.col, hold.lon, hold.lat, hold.ped, thr))
     return _new(Sticks, (col, lon, lat, ped, thr))

@@ -24,9 +24,10 @@ Decisions (docs/control.md):
   P + I + D + ff = w, the output is w, and the next automatic output differs from w only by one
   tick's change of P, D and ff.
 
-The state is an explicit mutable object updated in place by ``pid_step``: the autopilot runs a
-dozen of these per 20 ms tick on a flight computer, and a new object per controller per tick costs
-more than the whole control law. ``PidState.copy`` gives a snapshot to replay a tick.
+The law is compiled (numba, ``pid_update``): the autopilot runs ten of these per 20 ms tick
+inside one compiled cascade (``control.autopilot``), where a Python call per controller would cost
+more than the closed loop's plant. Its state is a row of five floats updated in place;
+``PidState`` wraps one row for use from Python, and ``pid_step`` is the one-controller call.
 """
 
 from __future__ import annotations
@@ -34,6 +35,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from typing import NamedTuple
+
+import numpy as np
+from numba import njit
 
 from smoothflight.errors import RuleError
 
@@ -63,22 +67,46 @@ class PidLimits:
     tt_s: float
 
 
-class PidState:
-    """I (output units), D (output units), the last measurement and the Kp last used."""
+INTEGRAL, DERIVATIVE, MEASUREMENT, KP, STARTED = range(5)
+"""The state row of one PID: I and D (output units), the last measurement y, the Kp last used,
+and 1.0 once the first sample has set y and Kp (0.0 before)."""
 
-    __slots__ = ("d", "i", "kp", "started", "y")
+STATE_SIZE = 5
+
+
+class PidState:
+    """One PID's state row (``INTEGRAL`` … ``STARTED``), by name; ``values`` is the row itself."""
+
+    __slots__ = ("values",)
 
     def __init__(self, i: float = 0.0) -> None:
-        self.i = i
-        self.d = 0.0
-        self.y = 0.0
-        self.kp = 0.0
-        self.started = False
+        self.values = np.zeros(STATE_SIZE)
+        self.values[INTEGRAL] = i
+
+    @property
+    def i(self) -> float:
+        return float(self.values[INTEGRAL])
+
+    @property
+    def d(self) -> float:
+        return float(self.values[DERIVATIVE])
+
+    @property
+    def y(self) -> float:
+        return float(self.values[MEASUREMENT])
+
+    @property
+    def kp(self) -> float:
+        return float(self.values[KP])
+
+    @property
+    def started(self) -> bool:
+        return bool(self.values[STARTED])
 
     def copy(self) -> PidState:
         """A snapshot, to replay a tick."""
-        other = PidState(self.i)
-        other.d, other.y, other.kp, other.started = self.d, self.y, self.kp, self.started
+        other = PidState()
+        other.values[:] = self.values
         return other
 
 
@@ -109,6 +137,63 @@ def check_limits(limits: PidLimits, h_s: float, source: str, item: str) -> PidLi
     return limits
 
 
+_SIGNATURE = "float64(float64[::1], " + "float64, " * 12 + "boolean, float64, boolean)"
+"""One compiled version, whatever numbers the caller passes (ints are converted, not recompiled)."""
+
+
+@njit(_SIGNATURE, cache=True)
+def pid_update(
+    s: np.ndarray,
+    kp: float,
+    ti: float,
+    td: float,
+    kd: float,
+    u_min: float,
+    u_max: float,
+    tt: float,
+    h: float,
+    r: float,
+    y: float,
+    ff: float,
+    rate: float,
+    measured_rate: bool,
+    track: float,
+    tracking: bool,
+) -> float:
+    """One sample of the PID (module docstring) on the state row ``s``: returns u_k, advances ``s``.
+
+    With ``measured_rate`` the derivative is driven by ``rate`` = ẏ_k; with ``tracking`` the
+    controller follows ``track`` (bumpless transfer).
+    """
+    e = r - y
+    if s[STARTED] == 0.0:
+        s[MEASUREMENT] = y
+        s[KP] = kp
+        s[STARTED] = 1.0
+    elif kp != s[KP]:
+        s[INTEGRAL] += (s[KP] - kp) * e
+        s[KP] = kp
+    if td > 0.0:
+        a_d = td / (td + kd * h)
+        d = a_d * (s[DERIVATIVE] - kp * kd * (h * rate if measured_rate else y - s[MEASUREMENT]))
+    else:
+        d = 0.0
+    s[DERIVATIVE] = d
+    s[MEASUREMENT] = y
+    if tracking:
+        s[INTEGRAL] = track - kp * e - d - ff
+        return u_min if track < u_min else u_max if track > u_max else track
+    v = kp * e + s[INTEGRAL] + d + ff
+    u = u_min if v < u_min else u_max if v > u_max else v
+    if ti != _INF:
+        s[INTEGRAL] += kp * h / ti * e + h / tt * (u - v)
+    else:
+        # No integrator holds a P or PD loop's bias: the offset left by a bumpless change or by
+        # tracking fades with Tt, or it would stay as a steady error for the rest of the flight.
+        s[INTEGRAL] -= h / tt * s[INTEGRAL]
+    return u
+
+
 def pid_step(
     state: PidState,
     gains: PidGains,
@@ -120,37 +205,12 @@ def pid_step(
     rate: float | None = None,
     track: float | None = None,
 ) -> float:
-    """One sample of the PID (module docstring): returns u_k and advances ``state`` to k + 1.
+    """One sample of one PID from Python: returns u_k and advances ``state`` to k + 1.
 
     ``rate`` is ẏ_k when measured; ``track`` is the value to follow (manual mode), else None.
     """
     kp, ti, td, kd = gains
-    e = r - y
-    if not state.started:
-        state.y = y
-        state.kp = kp
-        state.started = True
-    elif kp != state.kp:
-        state.i += (state.kp - kp) * e
-        state.kp = kp
-    if td > 0.0:
-        a_d = td / (td + kd * h_s)
-        d = a_d * (state.d - kp * kd * (h_s * rate if rate is not None else y - state.y))
-    else:
-        d = 0.0
-    state.d = d
-    state.y = y
-    u_min = limits.u_min
-    u_max = limits.u_max
-    if track is not None:
-        state.i = track - kp * e - d - ff
-        return u_min if track < u_min else u_max if track > u_max else track
-    v = kp * e + state.i + d + ff
-    u = u_min if v < u_min else u_max if v > u_max else v
-    if ti != _INF:
-        state.i += kp * h_s / ti * e + h_s / limits.tt_s * (u - v)
-    else:
-        # No integrator holds a P or PD loop's bias: the offset left by a bumpless change or by
-        # tracking fades with Tt, or it would stay as a steady error for the rest of the flight.
-        state.i -= h_s / limits.tt_s * state.i
-    return u
+    return pid_update(
+        state.values, kp, ti, td, kd, limits.u_min, limits.u_max, limits.tt_s, h_s, r, y, ff,
+        0.0 if rate is None else rate, rate is not None, 0.0 if track is None else track, track is not None,
+    )

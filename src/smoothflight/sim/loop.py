@@ -355,8 +355,8 @@ def fly(
         if pacing_samples is not None:
             c0 = time.thread_time_ns()
         applied = autopilot_step(
-            config, ap, (x_fsm, y_fsm, z_fsm - offset), (vx_fsm, vy_fsm, vz_fsm), psi_fsm, m0, xc, m_a,
-            sticks_man,
+            config, ap, (x_fsm, y_fsm, z_fsm - offset), (vx_fsm, vy_fsm, vz_fsm), psi_fsm, m0,
+            x if xc is xs else xc, m_a, sticks_man,
         )
         if pacing_samples is not None:
             c1 = time.thread_time_ns()
