@@ -11,6 +11,7 @@ import pytest
 from smoothflight.errors import MissionError
 from smoothflight.mission import (
     MAX_COORDINATE_M,
+    V_EPSILON,
     Home,
     Settings,
     Waypoint,
@@ -147,6 +148,8 @@ G, T = (0, 0, 0, 0), (0, 0, 10, 0, 5)
         ([G, T, (2 * MAX_COORDINATE_M, 0, 10, 1)], "waypoint 3", "'x' 2e\\+07 m is beyond ±1e\\+07 m"),
         ([G, T, (10, 0, 10, -1)], "waypoint 3", "speed v must not be negative, got -1"),
         ([G, T, (10, 0, 10, 0, -2)], "waypoint 3", "hover time must not be negative, got -2"),
+        ([G, T, (10, 0, 10, 0.005)], "waypoint 3", "speed v = 0.005 m/s is neither 0 \\(a stop\\) nor above"),
+        ([G, T, (10, 0, 10, V_EPSILON)], "waypoint 3", "speed v = 0.01 m/s is neither 0"),
         ([G, T, (10, 0, 10, 2, 3)], "waypoint 3", "a hover time needs speed v = 0, got v = 2 with hover 3"),
         ([G, T, (10, 0, 10, 11)], "waypoint 3", "speed 11 m/s is above the maximum 10.0 m/s"),
         ([G, T, (10, 0, -1, 1)], "waypoint 3", "altitude -1 m is below the ground"),

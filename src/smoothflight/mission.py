@@ -267,6 +267,12 @@ def validate(mission: Mission) -> None:
             raise MissionError(source, f"speed v must not be negative, got {point.v}", item)
         if point.hover < 0.0:
             raise MissionError(source, f"hover time must not be negative, got {point.hover}", item)
+        if 0.0 < point.v <= V_EPSILON:
+            # §5 treats speeds at or below v_ε as zero; the validation would pass such a waypoint as
+            # moving while the plan and the FSM stop there, so it is refused, not reinterpreted.
+            raise MissionError(
+                source, f"speed v = {point.v} m/s is neither 0 (a stop) nor above v_ε = {V_EPSILON} m/s", item
+            )
         if point.hover > 0.0 and point.v != 0.0:
             raise MissionError(
                 source, f"a hover time needs speed v = 0, got v = {point.v} with hover {point.hover}", item

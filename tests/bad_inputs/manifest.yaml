@@ -176,6 +176,10 @@
   item: waypoint 3
   rule: speed v must not be negative, got -2.0
   why: v < 0
+- file: rule_creeping_speed.yaml
+  item: waypoint 3
+  rule: speed v = 0.005 m/s is neither 0 (a stop) nor above v_ε = 0.01 m/s
+  why: 0 < v ≤ v_ε, a speed §5 treats as zero
 - file: rule_negative_hover.yaml
   item: waypoint 3
   rule: hover time must not be negative, got -1.0
