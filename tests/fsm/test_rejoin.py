@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.integrate import quad
 
 from smoothflight.fsm.rejoin import (
@@ -13,6 +15,7 @@ from smoothflight.fsm.rejoin import (
     peak_speed_schedule,
     reachable_speed,
     rejoin_segment,
+    rejoin_time_bound_s,
 )
 from smoothflight.mission import V_EPSILON
 from smoothflight.trajectory.segment import SegmentKind, horner, point, scheduled_speed, speed_norm, tangent
@@ -122,3 +125,40 @@ def test_a_zero_speed_waypoint_is_approached_along_the_chord():
     chord = np.subtract((20.0, 0.0, -10.0), start)
     arrive = np.array(tangent(segment, 1.0))
     assert arrive / np.linalg.norm(arrive) == pytest.approx(chord / np.linalg.norm(chord), abs=1e-12)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    index=st.integers(0, 3),
+    offset=st.tuples(*[st.floats(-40.0, 40.0)] * 3),
+    climb=st.booleans(),
+)
+def test_the_time_bound_exceeds_every_rejoin_from_within_its_chord(index, offset, climb):
+    """The simulator's time limit after a manual window (sim/loop.py) rests on this bound: any
+    rejoin from a start at most ``chord`` from its target takes no longer than the bound."""
+    plan = line_plan(heading_deg=30.0)
+    index = min(index, len(plan.segments) - 1)
+    target = plan.mission.waypoints[index + 1].position
+    start = tuple(t + o for t, o in zip(target, offset, strict=True))
+    segment = rejoin_segment(plan, index, start, 1.0, climb=climb)
+    if segment is None:
+        return
+    chord = math.dist(start, plan.mission.waypoints[segment.start + 1].position)
+    # The path is the Hermite's length, at most (1 + 16/27) × chord (triangle inequality on p').
+    assert segment.length <= (1.0 + 16.0 / 27.0) * chord * (1.0 + 1e-12)
+    assert segment.time <= rejoin_time_bound_s(plan, chord, 1.0)
+
+
+def test_the_time_bound_is_the_slow_parabola_over_twice_the_chord():
+    # The schedule ending in a hover is v = v_ε + 4 w σ(1 − σ), w = v_p − v_ε; over a path L the
+    # time is L ∫ dσ / v(σ), here by scipy's quad instead of the plan's Eq. 4 closed forms.
+    plan = line_plan(heading_deg=0.0)
+    slowest = min(
+        max(scheduled_speed(s, k / 64) for k in range(65)) for s in plan.segments
+    )
+    chord = 200.0
+    length = 2.0 * chord
+    peak = min(slowest, reachable_speed(length, 1.0))
+    w = peak - V_EPSILON
+    expected = length * quad(lambda s: 1.0 / (V_EPSILON + 4.0 * w * s * (1.0 - s)), 0.0, 1.0, limit=200)[0]
+    assert rejoin_time_bound_s(plan, chord, 1.0) == pytest.approx(expected, rel=1e-9)

@@ -109,6 +109,25 @@ def test_a_scripted_pilot_stick_log_is_what_the_vehicle_gets():
     assert np.array_equal(log.inputs[manual], np.tile(sticks, (50, 1)))
 
 
+def test_a_pilot_who_takes_the_vehicle_far_away_still_leaves_time_to_rejoin_and_land():
+    # Held sticks 0.02 nose-down of trim for 5 s: the vehicle is 15 m away when the autopilot
+    # takes over, and the rejoin back to the hover waypoint at the takeoff's 1 m/s peak takes
+    # about a minute. The allowance of a window without a rejoin (window + hold + braking, the
+    # limit before the rejoin term) would have ended the run in the landing.
+    plan = plan_of("hover")
+    trim = load_config().trim.sticks
+    settings = SimSettings(manual=((40.0, 45.0),), pilot=hold(trim._replace(lon=trim.lon - 0.02)))
+    flight = fly(plan, settings)
+    log = flight.log
+    k = round(45.0 / 0.02)
+    assert math.hypot(log["x"][k], log["y"][k]) > 10.0
+    assert flight.completed, flight.detail
+    without_rejoin = time_limit_s(plan, SimSettings()) + 5.0 + settings.fsm.rejoin_hold_s + (
+        plan.mission.settings.max_speed_mps / settings.fsm.brake_decel_mps2
+    )
+    assert flight.duration_s > without_rejoin
+
+
 def test_leaving_the_envelope_ends_the_run_with_the_reason():
     plan = plan_of("hover")
     tilted = fly(plan, SimSettings(envelope=Envelope(max_tilt_rad=math.radians(2.0))))

@@ -58,6 +58,28 @@ def peak_speed_schedule(v_end_mps: float, v_peak_mps: float) -> Cubic:
     return (0.0, w_end - b, b, V_EPSILON)
 
 
+def rejoin_time_bound_s(plan: Plan, chord_m: float, accel_mps2: float) -> float:
+    """An upper bound on the Eq. 4 time of any rejoin segment whose chord is at most ``chord_m``.
+
+    The path is taken at twice the chord (a Hermite with tangents of the chord's length is shorter
+    than that), ending in a hover, at the slowest peak any segment of ``plan`` would give it (the
+    largest of its end speeds, no more than ``reachable_speed`` allows): every choice makes the
+    time longer than a rejoin :func:`rejoin_segment` can build.
+    """
+    length = 2.0 * chord_m
+    if length <= 0.0:
+        return 0.0
+    v_plan = min(_peak(segment) for segment in plan.segments)
+    v_peak = max(min(v_plan, reachable_speed(length, accel_mps2)), V_EPSILON)
+    times = traversal_times(np.array([length]), np.array([peak_speed_schedule(0.0, v_peak)], dtype=float))
+    return float(times[0])
+
+
+def _peak(segment: Segment) -> float:
+    """The highest speed of ``segment``'s schedule at PEAK_SAMPLES points: a rejoin's plan peak."""
+    return max(scheduled_speed(segment, k / (PEAK_SAMPLES - 1)) for k in range(PEAK_SAMPLES))
+
+
 def _unit(vector: tuple[float, float, float]) -> tuple[float, float, float] | None:
     size = math.sqrt(vector[0] ** 2 + vector[1] ** 2 + vector[2] ** 2)
     if size <= 1e-12:
@@ -118,8 +140,7 @@ def rejoin_segment(
         if stop or last or v_end <= reachable_speed(length, accel_mps2):
             break
         j += 1
-    v_plan = max(scheduled_speed(segment, k / (PEAK_SAMPLES - 1)) for k in range(PEAK_SAMPLES))
-    v_peak = min(v_plan, reachable_speed(length, accel_mps2))
+    v_peak = min(_peak(segment), reachable_speed(length, accel_mps2))
     v = peak_speed_schedule(min(v_end, v_peak), max(v_peak, V_EPSILON))
     times = traversal_times(np.array([length]), np.array([v], dtype=float))
     return Segment(segment.kind, x, y, z, v, length, float(times[0]), j, panels, breaks)

@@ -40,6 +40,7 @@ from smoothflight.control.manual import StickLog, Sticks, pilot_sticks
 from smoothflight.errors import SmoothflightError
 from smoothflight.fsm import Event, FsmConfig, Mode, VehicleReport, initial_state
 from smoothflight.fsm import step as fsm_step
+from smoothflight.fsm.rejoin import rejoin_time_bound_s
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
 from smoothflight.plant.integrate import MAX_STEP_S, ON_GROUND
@@ -192,7 +193,14 @@ def time_limit_s(plan: Plan, settings: SimSettings) -> float:
     ground = fsm.ground_time_s + fsm.runup_timeout_s
     descent = fsm.descent_start_height_m / fsm.descent_speed_mps
     braking = plan.mission.settings.max_speed_mps / fsm.brake_decel_mps2
-    manual = sum(t1 - t0 + fsm.rejoin_hold_s + braking for t0, t1 in settings.manual)
+    # The pilot may take the vehicle as far as the envelope's speed allows before the mission
+    # resumes; the rejoin back from there is a phase of its own (fsm/rejoin.py).
+    reach = settings.envelope.max_speed_mps
+    manual = sum(
+        t1 - t0 + fsm.rejoin_hold_s + braking
+        + rejoin_time_bound_s(plan, (t1 - t0 + braking) * reach, fsm.rejoin_accel_mps2)
+        for t0, t1 in settings.manual
+    )
     margin = settings.time_margin_ratio * predicted + settings.time_margin_s
     if settings.faults.active:
         # A safe landing may start anywhere: brake, hold, descend from the highest waypoint.
@@ -356,7 +364,7 @@ def fly(
             c0 = time.thread_time_ns()
         applied = autopilot_step(
             config, ap, (x_fsm, y_fsm, z_fsm - offset), (vx_fsm, vy_fsm, vz_fsm), psi_fsm, m0,
-            x if xc is xs else xc, m_a, sticks_man,
+            x if xc is xs else xc, m_a, sticks_man, health_state.stuck_col,
         )
         if pacing_samples is not None:
             c1 = time.thread_time_ns()
