@@ -298,6 +298,33 @@ def test_leaving_pilot_assist_in_the_air_holds_the_vehicle_then_brakes_to_a_stop
     assert out.x == pytest.approx(12.0 + 0.5**2 / 2.0, abs=TS * 0.5)
 
 
+@pytest.mark.parametrize(("height", "sink"), [(3.0, 5.0), (1.5, 2.0), (0.6, 3.0), (10.0, 6.0), (10.0, 1.0)])
+def test_braking_a_fast_descent_stops_the_reference_above_the_ground(height, sink):
+    """Braking 5 m/s of sink at 1 m/s² takes 12.5 m: from 3 m up the gentle brake would carry the
+    reference 9.5 m into the ground. It stops at ``descent_start_height_m`` instead (or, below
+    that height, above the ground), slowing no harder than v_z² / (2 room) requires."""
+    plan = line_plan()
+    config = FsmConfig(brake_decel_mps2=1.0)
+    floor = config.descent_start_height_m
+    state = at(plan, Mode.PILOT_ASSIST, config, i=2, x=12.0, z=-height, vx=1.0, vz=sink)
+    new, out = step(state, report(state, x=12.0, z=-height, vx=1.0, vz=sink))
+    assert new.mode is Mode.HOVER
+    lowest = floor if height > floor else 0.0
+    room = height - lowest
+    sinks, heights = [out.vz], [-out.z]
+    while out.vx or out.vz:
+        new, out = step(new, report(new))
+        sinks.append(out.vz)
+        heights.append(-out.z)
+    assert min(heights) >= lowest - 1e-12
+    free = sink * math.hypot(1.0, sink) / 2.0
+    if free <= room:  # room enough: the common brake, unchanged
+        assert sinks[1] == pytest.approx(sink * (1.0 - TS / math.hypot(1.0, sink)), rel=1e-12)
+    else:
+        assert sinks[1] == pytest.approx(max(sink - TS * sink**2 / (2.0 * room), 0.0), rel=1e-12)
+        assert heights[-1] == pytest.approx(lowest, abs=sink * TS)
+
+
 def test_leaving_pilot_assist_on_the_ground_before_takeoff_starts_again_at_ground():
     plan = line_plan()
     state = at(plan, Mode.PILOT_ASSIST, i=0)

@@ -290,14 +290,29 @@ def _enter_hover(state: FsmState, w: int, events: tuple) -> tuple[FsmState, Outp
 
 
 def _braked(state: FsmState) -> tuple[float, float, float, float, float, float]:
-    """Position and velocity one T_s later while the speed falls at ``brake_decel_mps2``."""
+    """Position and velocity one T_s later while the speed falls at ``brake_decel_mps2``.
+
+    A sinking reference may not stop below ``descent_start_height_m`` (the ground, if it is already
+    lower): braking a pilot's fast descent at the gentle rate would carry it into the ground. When
+    the room left is shorter than the braking distance, the sink rate alone falls at the rate that
+    stops it there, v_z² / (2 room).
+    """
     vx, vy, vz = state.vx, state.vy, state.vz
     size = math.sqrt(vx * vx + vy * vy + vz * vz)
     remaining = size - state.machine.brake_step
     scale = remaining / size if remaining > 0.0 and size > 0.0 else 0.0
-    vx, vy, vz = vx * scale, vy * scale, vz * scale
     ts = state.machine.ts
-    return state.x + ts * vx, state.y + ts * vy, state.z + ts * vz, vx, vy, vz
+    z = state.z
+    floor = -state.machine.config.descent_start_height_m
+    room = (floor if z < floor else 0.0) - z
+    if vz > 0.0 and vz * size > 2.0 * state.machine.config.brake_decel_mps2 * room:
+        vz = max(vz - ts * vz * vz / (2.0 * room), 0.0) if room > 0.0 else 0.0
+        z = min(z + ts * vz, z + room)
+    else:
+        vz *= scale
+        z += ts * vz
+    vx, vy = vx * scale, vy * scale
+    return state.x + ts * vx, state.y + ts * vy, z, vx, vy, vz
 
 
 def _stopping(state: FsmState, mode: Mode, events: tuple) -> tuple[FsmState, Outputs]:
