@@ -13,6 +13,14 @@ Cascade (docs/control.md), one PID of ``control.pid`` per loop, gains from the s
                                                                 heading-rate feed-forward)
     gov           Ω_c − Ω                → δ_t                (PI about the trim throttle)
 
+With the collective servo stuck (FLY_ON_ROTOR_SPEED, docs/faults.md) the collective stays where the
+servo is and the climb loop drives the governor's rotor-speed command instead (at a fixed
+collective the thrust goes with Ω²: a lower Ω descends):
+
+    climb_rotor   climb command − climb  → Ω_c                (PI about Ω_nom, not scheduled; the
+                                                                heave model's inverse of the
+                                                                reference climb as feed-forward)
+
 Bumpless transfer (Fig. 2): when the pilot has the sticks (m_a = 0), or on the ground before
 takeoff (Off, Ground, Runup: the ground sticks), every loop tracks: the actuator loops follow the
 stick applied, and each outer loop follows what its inner loop measures (velocity, acceleration
@@ -28,7 +36,7 @@ import numpy as np
 from numba import njit
 
 from smoothflight.control.manual import Sticks
-from smoothflight.control.pid import STATE_SIZE, PidGains, PidLimits, pid_update
+from smoothflight.control.pid import INTEGRAL, STATE_SIZE, PidGains, PidLimits, pid_update
 from smoothflight.control.schedule import GainTable, SchedulerState, schedule_step
 
 U, V, W, P, Q, R, PHI, THETA, PSI, A1, B1, OMEGA, X, Y, Z = range(15)
@@ -37,6 +45,9 @@ U, V, W, P, Q, R, PHI, THETA, PSI, A1, B1, OMEGA, X, Y, Z = range(15)
 LOOPS = ("pos_n", "pos_e", "vel_n", "vel_e", "roll", "pitch", "alt", "climb", "yaw", "gov")
 """The PID array, in the order of every gain set."""
 POS_N, POS_E, VEL_N, VEL_E, ROLL, PITCH, ALT, CLIMB, YAW, GOV = range(len(LOOPS))
+CLIMB_ROTOR = len(LOOPS)
+"""The row, after the scheduled loops, of the climb loop on rotor speed: one gain set, flown only
+with the collective stuck."""
 
 _new = tuple.__new__
 """Builds the Sticks from a tuple without its keyword-parsing ``__new__`` (twice as fast)."""
@@ -44,16 +55,19 @@ _new = tuple.__new__
 GROUND_MODES = frozenset({0, 1, 2})
 """Off, Ground, Runup: the vehicle sits on the ground with the ground sticks applied."""
 
-FLY, GROUND_HOLD, MANUAL = 0, 1, 2
+FLY, GROUND_HOLD, MANUAL, FLY_ON_ROTOR_SPEED = 0, 1, 2, 3
 """What the cascade does this tick: fly; hold the ground sticks (the governor flies); pass the
-pilot's sticks (every loop tracks)."""
+pilot's sticks (every loop tracks); fly with the collective held where its stuck servo is, the
+climb loop commanding Ω_c."""
 
 (COL_TRIM, LON_TRIM, LAT_TRIM, PED_TRIM, THR_TRIM, PHI_TRIM, THETA_TRIM, OMEGA_C, PED_PER_COL, H, G,
- YAW_RATE_FF_MAX) = range(12)
+ YAW_RATE_FF_MAX, OMEGA_PER_CLIMB, OMEGA_PER_CLIMB_ACCEL, CLIMB_ACCEL_FF_MAX) = range(15)
 """The cascade's constants, in the order of ``AutopilotState.constants``."""
 
-OUT_COL, OUT_LON, OUT_LAT, OUT_PED, OUT_THR, OUT_PHI_REF, OUT_THETA_REF, OUT_VN, OUT_VE, OUT_VD = range(10)
-"""What one cascade tick writes: the sticks applied, the attitude references, the NED velocity."""
+(OUT_COL, OUT_LON, OUT_LAT, OUT_PED, OUT_THR, OUT_PHI_REF, OUT_THETA_REF, OUT_VN, OUT_VE, OUT_VD,
+ OUT_OMEGA_C) = range(11)
+"""What one cascade tick writes: the sticks applied, the attitude references, the NED velocity,
+the governor's Ω_c."""
 
 
 @dataclass(frozen=True)
@@ -70,6 +84,27 @@ class Trim:
 
 
 @dataclass(frozen=True)
+class RotorSpeedClimb:
+    """The climb loop on rotor speed, flown when the collective is stuck (``data/rotor_speed.yaml``).
+
+    Its feed-forward inverts the heave model ċ = Z_w c + K_Ω ΔΩ for the reference climb c_ref:
+    ΔΩ_ff = (ċ_ref − Z_w c_ref) / K_Ω.
+    """
+
+    gains: PidGains
+    """Ω_c (rad/s) per m/s of climb error."""
+    limits: PidLimits
+    """The Ω_c range (rad/s) and the tracking time."""
+    per_climb_radps_per_mps: float
+    """−Z_w / K_Ω: the steady ΔΩ of a 1 m/s climb."""
+    per_climb_accel_radps_per_mps2: float
+    """1 / K_Ω: the ΔΩ of a 1 m/s² vertical acceleration."""
+    climb_accel_ff_max_mps2: float
+    """|ċ_ref| used as feed-forward is clipped to this, so a step of the reference (the FSM holding
+    where the vehicle is) kicks no throttle."""
+
+
+@dataclass(frozen=True)
 class AutopilotConfig:
     """Everything the cascade needs: gains, limits (``LOOPS`` order), trim, ground sticks, h."""
 
@@ -81,35 +116,50 @@ class AutopilotConfig:
     g_mps2: float
     yaw_rate_ff_max_radps: float
     """|ψ̇_fsm| used as feed-forward is clipped to this, so a heading step kicks no pedal."""
+    rotor_speed: RotorSpeedClimb
+    """The climb loop flown on rotor speed (FLY_ON_ROTOR_SPEED)."""
 
 
 class AutopilotState:
-    """The PID state rows (``LOOPS`` × ``pid.STATE_SIZE``), the scheduler state and the gains in
-    force as an array, the attitude references and NED velocity of the last tick, the last ψ_fsm."""
+    """The PID state rows (``LOOPS`` and ``CLIMB_ROTOR`` × ``pid.STATE_SIZE``), the scheduler state and
+    the gains in force as an array, the attitude references, NED velocity, Ω_c and hold mode of the
+    last tick, the last ψ_fsm and v_fsm,d."""
 
     __slots__ = (
-        "constants", "gains", "gains_source", "limits", "out", "phi_ref", "pids", "psi_fsm", "psi_ref",
-        "schedule", "theta_ref", "v_d", "v_e", "v_n",
+        "constants", "gains", "gains_source", "hold", "limits", "omega_c", "out", "phi_ref", "pids",
+        "psi_fsm", "psi_ref", "schedule", "theta_ref", "v_d", "v_d_fsm", "v_e", "v_n",
     )
 
     def __init__(self, config: AutopilotConfig, m0: int = 0) -> None:
         self.schedule = SchedulerState(config.table, m0)
-        self.pids = np.zeros((len(LOOPS), STATE_SIZE))
+        self.pids = np.zeros((len(LOOPS) + 1, STATE_SIZE))
         self.gains_source: tuple[PidGains, ...] = self.schedule.current
-        self.gains = np.array(self.gains_source, dtype=np.float64)
-        self.limits = np.array([(lim.u_min, lim.u_max, lim.tt_s) for lim in config.limits], dtype=np.float64)
-        trim = config.trim
-        self.constants = np.array(
-            (*trim.sticks, trim.phi_rad, trim.theta_rad, trim.omega_radps, trim.ped_per_col, config.h_s,
-             config.g_mps2, config.yaw_rate_ff_max_radps),
+        self.gains = _gain_rows(config, self.gains_source)
+        self.limits = np.array(
+            [(lim.u_min, lim.u_max, lim.tt_s) for lim in (*config.limits, config.rotor_speed.limits)],
             dtype=np.float64,
         )
-        self.out = np.zeros(OUT_VD + 1)
+        trim, rotor = config.trim, config.rotor_speed
+        self.constants = np.array(
+            (*trim.sticks, trim.phi_rad, trim.theta_rad, trim.omega_radps, trim.ped_per_col, config.h_s,
+             config.g_mps2, config.yaw_rate_ff_max_radps, rotor.per_climb_radps_per_mps,
+             rotor.per_climb_accel_radps_per_mps2, rotor.climb_accel_ff_max_mps2),
+            dtype=np.float64,
+        )
+        self.out = np.zeros(OUT_OMEGA_C + 1)
         self.phi_ref = trim.phi_rad
         self.theta_ref = trim.theta_rad
         self.psi_ref = 0.0
         self.psi_fsm: float | None = None
+        self.v_d_fsm: float | None = None
         self.v_n = self.v_e = self.v_d = 0.0
+        self.omega_c = trim.omega_radps
+        self.hold = FLY
+
+
+def _gain_rows(config: AutopilotConfig, scheduled: tuple[PidGains, ...]) -> np.ndarray:
+    """The gains in force, one row per loop: the scheduled ones, then ``CLIMB_ROTOR``'s."""
+    return np.array((*scheduled, config.rotor_speed.gains), dtype=np.float64)
 
 
 @njit("float64(float64)", cache=True)
@@ -129,20 +179,22 @@ def _loop(pids, gains, limits, j, h, r, y, ff, rate, measured_rate, track, track
 
 _CASCADE_SIGNATURE = (
     "void(float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[::1], float64[::1], "
-    + "float64, " * 8 + "int64, " + "float64, " * 5 + "float64[::1])"
+    + "float64, " * 9 + "int64, " + "float64, " * 5 + "float64[::1])"
 )
 """One compiled version: the numbers of the FSM output, ints or floats, are converted to float64."""
 
 
 @njit(_CASCADE_SIGNATURE, cache=True)
 def cascade(
-    pids, gains, limits, c, x, x_n, x_e, x_d, v_n_fsm, v_e_fsm, v_d_fsm, psi_fsm, psi_fsm_last, hold,
-    hold_col, hold_lon, hold_lat, hold_ped, hold_t, out,
+    pids, gains, limits, c, x, x_n, x_e, x_d, v_n_fsm, v_e_fsm, v_d_fsm, psi_fsm, psi_fsm_last, v_d_fsm_last,
+    hold, hold_col, hold_lon, hold_lat, hold_ped, hold_t, out,
 ):
     """One tick of the cascade (module docstring) on the state array ``x``; writes ``out``.
 
     ``c`` holds the constants (``COL_TRIM`` …), ``hold`` is FLY, GROUND_HOLD or MANUAL with the
-    sticks held; ``psi_fsm_last`` is the previous tick's ψ_fsm (the heading-rate feed-forward).
+    sticks held, or FLY_ON_ROTOR_SPEED with ``hold_col`` the stuck collective; ``psi_fsm_last`` and
+    ``v_d_fsm_last`` are the previous tick's ψ_fsm and v_fsm,d (the heading-rate and the
+    climb-acceleration feed-forward).
     """
     h, g = c[H], c[G]
     u, v, w, p, q, r, phi, theta, psi = x[U], x[V], x[W], x[P], x[Q], x[R], x[PHI], x[THETA], x[PSI]
@@ -159,7 +211,8 @@ def cascade(
 
     # What each loop follows while it does not fly: the outer loops what their inner loops
     # measure, the actuator loops the sticks held.
-    held = hold != FLY
+    on_rotor = hold == FLY_ON_ROTOR_SPEED
+    held = hold != FLY and not on_rotor
     a_fwd = -g * (theta - c[THETA_TRIM])
     a_right = g * (phi - c[PHI_TRIM])
     f_an, f_ae = cp * a_fwd - sp * a_right, sp * a_fwd + cp * a_right
@@ -174,9 +227,17 @@ def cascade(
     lat = _loop(pids, gains, limits, ROLL, h, phi_ref, phi, c[LAT_TRIM], phi_dot, True, hold_lat, held)
     lon = _loop(pids, gains, limits, PITCH, h, theta_ref, theta, c[LON_TRIM], theta_dot, True, hold_lon, held)
 
-    # Vertical: altitude → climb rate → collective (climb = −v_d, so every loop gain is positive).
+    # Vertical: altitude → climb rate → collective (climb = −v_d, so every loop gain is positive);
+    # on rotor speed the collective loop follows the stuck servo and the climb loop sets Ω_c,
+    # which otherwise follows Ω_nom, so that either switch is bumpless.
     climb_cmd = _loop(pids, gains, limits, ALT, h, -x_d, -x[Z], -v_d_fsm, 0.0, False, -v_d, held)
-    col = _loop(pids, gains, limits, CLIMB, h, climb_cmd, -v_d, c[COL_TRIM], 0.0, False, hold_col, held)
+    col = _loop(pids, gains, limits, CLIMB, h, climb_cmd, -v_d, c[COL_TRIM], 0.0, False, hold_col,
+                held or on_rotor)
+    accel_max = c[CLIMB_ACCEL_FF_MAX]
+    climb_accel = min(max((v_d_fsm_last - v_d_fsm) / h, -accel_max), accel_max)
+    omega_ff = c[OMEGA_C] - c[OMEGA_PER_CLIMB] * v_d_fsm + c[OMEGA_PER_CLIMB_ACCEL] * climb_accel
+    omega_c = _loop(pids, gains, limits, CLIMB_ROTOR, h, climb_cmd, -v_d, omega_ff, 0.0, False, c[OMEGA_C],
+                    not on_rotor)
 
     # Heading: wrapped error; trim, collective and heading-rate feed-forward on the pedal.
     rate_max = c[YAW_RATE_FF_MAX]
@@ -185,7 +246,7 @@ def cascade(
     psi_r = psi + wrap_pi(psi_fsm - psi)
     ped = _loop(pids, gains, limits, YAW, h, psi_r, psi, ped_ff, psi_dot, True, hold_ped, held)
 
-    thr = _loop(pids, gains, limits, GOV, h, c[OMEGA_C], x[OMEGA], c[THR_TRIM], 0.0, False, hold_t,
+    thr = _loop(pids, gains, limits, GOV, h, omega_c, x[OMEGA], c[THR_TRIM], 0.0, False, hold_t,
                 hold == MANUAL)
 
     if held:
@@ -195,6 +256,7 @@ def cascade(
     out[OUT_COL], out[OUT_LON], out[OUT_LAT], out[OUT_PED], out[OUT_THR] = col, lon, lat, ped, thr
     out[OUT_PHI_REF], out[OUT_THETA_REF] = phi_ref, theta_ref
     out[OUT_VN], out[OUT_VE], out[OUT_VD] = v_n, v_e, v_d
+    out[OUT_OMEGA_C] = omega_c
 
 
 def autopilot_step(
@@ -207,35 +269,53 @@ def autopilot_step(
     x: np.ndarray | list[float],
     m_a: int = 1,
     sticks_man: Sticks | None = None,
+    stuck_col: float | None = None,
 ) -> Sticks:
     """One tick (Ts = h_s): the inputs δ for the FSM output and the state ``x``.
 
-    With m_a = 0 the pilot's ``sticks_man`` pass through and every loop tracks them. The attitude
-    references computed are left in ``state.phi_ref``, ``state.theta_ref``, ``state.psi_ref``, the
-    body velocity rotated to NED in ``state.v_n``, ``state.v_e``, ``state.v_d`` (the vehicle's
-    report to the FSM uses the same rotation).
+    With m_a = 0 the pilot's ``sticks_man`` pass through and every loop tracks them. With
+    ``stuck_col`` (the collective servo found stuck there) the vehicle flies on rotor speed. The
+    attitude references computed are left in ``state.phi_ref``, ``state.theta_ref``,
+    ``state.psi_ref``, the body velocity rotated to NED in ``state.v_n``, ``state.v_e``,
+    ``state.v_d`` (the vehicle's report to the FSM uses the same rotation), Ω_c in ``state.omega_c``.
     """
     gains = schedule_step(config.table, state.schedule, m0, config.h_s)
     if gains is not state.gains_source:
         state.gains_source = gains
-        state.gains = np.array(gains, dtype=np.float64)
+        state.gains = _gain_rows(config, gains)
     if m_a == 0:
         hold, held = MANUAL, sticks_man
     elif m0 in GROUND_MODES:
         hold, held = GROUND_HOLD, config.ground
+    elif stuck_col is not None:
+        hold, held = FLY_ON_ROTOR_SPEED, config.ground._replace(col=stuck_col)
+        if state.hold != FLY_ON_ROTOR_SPEED:
+            _hand_collective_to_rotor_speed(state, stuck_col)
     else:
         hold, held = FLY, config.ground
+    state.hold = hold
     if state.psi_fsm is None:
         state.psi_fsm = psi_fsm
+        state.v_d_fsm = v_fsm[2]
     if not isinstance(x, np.ndarray):
         x = np.asarray(x, dtype=np.float64)
     out = state.out
     cascade(
         state.pids, state.gains, state.limits, state.constants, x, *x_fsm, *v_fsm, psi_fsm, state.psi_fsm,
-        hold, *held, out,
+        state.v_d_fsm, hold, *held, out,
     )
-    col, lon, lat, ped, thr, state.phi_ref, state.theta_ref, state.v_n, state.v_e, state.v_d = out.tolist()
+    (col, lon, lat, ped, thr, state.phi_ref, state.theta_ref, state.v_n, state.v_e, state.v_d,
+     state.omega_c) = out.tolist()
     state.psi_fsm = state.psi_ref = psi_fsm
+    state.v_d_fsm = v_fsm[2]
     if hold == MANUAL:
         return sticks_man
     return _new(Sticks, (col, lon, lat, ped, thr))
+
+
+def _hand_collective_to_rotor_speed(state: AutopilotState, stuck_col: float) -> None:
+    """Bumpless switch to FLY_ON_ROTOR_SPEED: the pedal's collective feed-forward moves from the
+    collective last commanded to the stuck one, and the yaw integral takes the difference, so the
+    pedal does not step (the yaw loop had already balanced the torque of the stuck collective)."""
+    last_col = state.out[OUT_COL]
+    state.pids[YAW, INTEGRAL] += state.constants[PED_PER_COL] * (last_col - stuck_col)

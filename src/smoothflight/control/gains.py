@@ -1,8 +1,10 @@
-"""The autopilot's parameters as data: ``data/gains.yaml`` ↔ ``AutopilotConfig``.
+"""The autopilot's parameters as data: ``data/gains.yaml``, ``data/rotor_speed.yaml`` ↔ ``AutopilotConfig``.
 
-The file holds the gain sets (one PidGains per loop), which set each flight mode uses, the
+``gains.yaml`` holds the gain sets (one PidGains per loop), which set each flight mode uses, the
 transition time, the output limits and anti-windup constants, the hover trim and the design
 inputs it was generated from (``python -m smoothflight.control.design`` rewrites it).
+``rotor_speed.yaml`` holds the climb loop flown on rotor speed when the collective is stuck (its
+gains, Ω_c range and feed-forward, with their derivation), outside the generated file.
 """
 
 from __future__ import annotations
@@ -15,12 +17,13 @@ from typing import Any
 
 import yaml
 
-from smoothflight.control.autopilot import LOOPS, AutopilotConfig, Trim
+from smoothflight.control.autopilot import LOOPS, AutopilotConfig, RotorSpeedClimb, Trim
 from smoothflight.control.manual import Sticks
 from smoothflight.control.pid import ControlError, PidGains, PidLimits, check_gains, check_limits
 from smoothflight.control.schedule import MODE_NAMES, GainTable
 
 GAINS_FILE = "gains.yaml"
+ROTOR_SPEED_FILE = "rotor_speed.yaml"
 
 
 def _number(source: str, item: str, value: Any) -> float:
@@ -63,10 +66,45 @@ TOP_KEYS = (
     "design",
 )
 TRIM_KEYS = ("sticks", "phi_rad", "theta_rad", "omega_radps", "ped_per_col")
+LIMIT_KEYS = ("u_min", "u_max", "tt_s")
+ROTOR_SPEED_KEYS = (
+    "gains", "limits", "per_climb_radps_per_mps", "per_climb_accel_radps_per_mps2", "climb_accel_ff_max_mps2",
+)
 
 
-def config_from_dict(data: Any, source: str) -> AutopilotConfig:
-    """An AutopilotConfig from the parsed file; ControlError names ``source``, the item and the rule."""
+def _gains(source: str, item: str, value: Any) -> PidGains:
+    raw = _mapping(source, item, value, PidGains._fields)
+    gains = PidGains(*(_number(source, f"{item}.{k}", raw[k]) for k in PidGains._fields))
+    return check_gains(gains, source, item)
+
+
+def _limits(source: str, item: str, value: Any, h_s: float) -> PidLimits:
+    raw = _mapping(source, item, value, LIMIT_KEYS)
+    limits = PidLimits(*(_number(source, f"{item}.{k}", raw[k]) for k in LIMIT_KEYS))
+    return check_limits(limits, h_s, source, item)
+
+
+def rotor_speed_from_dict(data: Any, source: str, h_s: float, omega_nom: float) -> RotorSpeedClimb:
+    """The climb loop on rotor speed from the parsed ``rotor_speed.yaml``; ControlError names
+    ``source``, the item and the rule. Its Ω_c range must hold the governor's Ω_nom, which the
+    loop follows while the collective flies (a clipped Ω_c there would change every flight)."""
+    top = _mapping(source, "", data, ROTOR_SPEED_KEYS)
+    limits = _limits(source, "limits", top["limits"], h_s)
+    if not limits.u_min <= omega_nom <= limits.u_max:
+        raise ControlError(
+            source, f"the Ω_c range must hold the trim Ω_c {omega_nom:g} rad/s, got "
+            f"[{limits.u_min:g}, {limits.u_max:g}]", "limits",
+        )
+    feed = [_number(source, k, top[k]) for k in ROTOR_SPEED_KEYS[2:]]
+    for key, value in zip(ROTOR_SPEED_KEYS[2:], feed, strict=True):
+        if not math.isfinite(value):
+            raise ControlError(source, f"must be a finite number, got {value!r}", key)
+    return RotorSpeedClimb(_gains(source, "gains", top["gains"]), limits, *feed)
+
+
+def config_from_dict(data: Any, source: str, rotor_speed: Any, rotor_speed_source: str) -> AutopilotConfig:
+    """An AutopilotConfig from the parsed ``gains.yaml`` (``data``) and ``rotor_speed.yaml``;
+    ControlError names the file, the item and the rule."""
     top = _mapping(source, "", data, TOP_KEYS)
     h_s = _number(source, "sample_time_s", top["sample_time_s"])
     if not (math.isfinite(h_s) and h_s > 0.0):
@@ -78,19 +116,9 @@ def config_from_dict(data: Any, source: str) -> AutopilotConfig:
     sets: dict[str, tuple[PidGains, ...]] = {}
     for name, loops in sets_raw.items():
         loops = _mapping(source, f"sets.{name}", loops, LOOPS)
-        gains = []
-        for loop in LOOPS:
-            item = f"sets.{name}.{loop}"
-            raw = _mapping(source, item, loops[loop], PidGains._fields)
-            g = PidGains(*(_number(source, f"{item}.{k}", raw[k]) for k in PidGains._fields))
-            gains.append(check_gains(g, source, item))
-        sets[str(name)] = tuple(gains)
+        sets[str(name)] = tuple(_gains(source, f"sets.{name}.{loop}", loops[loop]) for loop in LOOPS)
     limits_raw = _mapping(source, "limits", top["limits"], LOOPS)
-    limits = []
-    for loop in LOOPS:
-        raw = _mapping(source, f"limits.{loop}", limits_raw[loop], ("u_min", "u_max", "tt_s"))
-        lim = PidLimits(*(_number(source, f"limits.{loop}.{k}", raw[k]) for k in ("u_min", "u_max", "tt_s")))
-        limits.append(check_limits(lim, h_s, source, f"limits.{loop}"))
+    limits = [_limits(source, f"limits.{loop}", limits_raw[loop], h_s) for loop in LOOPS]
     trim_raw = _mapping(source, "trim", top["trim"], TRIM_KEYS)
     trim = Trim(
         _sticks(source, "trim.sticks", trim_raw["sticks"]),
@@ -113,14 +141,15 @@ def config_from_dict(data: Any, source: str) -> AutopilotConfig:
         h_s=h_s,
         g_mps2=_number(source, "gravity_m_s2", top["gravity_m_s2"]),
         yaw_rate_ff_max_radps=_number(source, "yaw_rate_ff_max_radps", top["yaw_rate_ff_max_radps"]),
+        rotor_speed=rotor_speed_from_dict(rotor_speed, rotor_speed_source, h_s, trim.omega_radps),
     )
 
 
-def load_config(path: str | Path | None = None) -> AutopilotConfig:
-    """The packaged ``data/gains.yaml`` (or the file at ``path``) as an AutopilotConfig."""
+def _read(path: str | Path | None, packaged: str) -> tuple[Any, str]:
+    """The parsed YAML of the file at ``path`` (None: the packaged ``data/<packaged>``) and its name."""
     if path is None:
-        text = resources.files("smoothflight").joinpath("data", GAINS_FILE).read_text(encoding="utf-8")
-        source = GAINS_FILE
+        text = resources.files("smoothflight").joinpath("data", packaged).read_text(encoding="utf-8")
+        source = packaged
     else:
         source = str(path)
         try:
@@ -128,7 +157,14 @@ def load_config(path: str | Path | None = None) -> AutopilotConfig:
         except OSError as error:
             raise ControlError(source, f"cannot be read ({error.strerror})") from None
     try:
-        data = yaml.safe_load(text)
+        return yaml.safe_load(text), source
     except yaml.YAMLError as error:
         raise ControlError(source, f"is not valid YAML ({str(error).splitlines()[0]})") from None
-    return config_from_dict(data, source)
+
+
+def load_config(
+    path: str | Path | None = None, rotor_speed_path: str | Path | None = None
+) -> AutopilotConfig:
+    """The packaged ``data/gains.yaml`` and ``data/rotor_speed.yaml`` (or the files at ``path`` and
+    ``rotor_speed_path``) as an AutopilotConfig."""
+    return config_from_dict(*_read(path, GAINS_FILE), *_read(rotor_speed_path, ROTOR_SPEED_FILE))

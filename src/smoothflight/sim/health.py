@@ -25,6 +25,7 @@ from smoothflight.control.manual import Sticks
 from smoothflight.fsm import Mode, Outputs
 from smoothflight.plant import state as st
 
+COL = Sticks._fields.index("col")
 ARMED_MODES = frozenset({int(Mode.TAKEOFF), int(Mode.HOVER), int(Mode.WP_FOLLOW)})
 
 
@@ -42,12 +43,15 @@ class HealthLimits:
 class HealthState:
     """Ticks each persistent condition has held so far, and the ticks that make it persistent."""
 
-    __slots__ = ("actuator_ticks", "persistent_ticks", "rotor_ticks")
+    __slots__ = ("actuator_ticks", "persistent_ticks", "rotor_ticks", "stuck_col")
 
     def __init__(self, limits: HealthLimits, ts: float) -> None:
         self.persistent_ticks = math.ceil(limits.persistence_s / ts - 1e-9)
         self.rotor_ticks = 0
         self.actuator_ticks = [0] * len(Sticks._fields)
+        self.stuck_col: float | None = None
+        """Where the collective servo was when the monitor found it off its command (the
+        autopilot then flies the height on rotor speed); None while it follows."""
 
 
 def health_step(
@@ -81,6 +85,8 @@ def health_step(
             error = abs(max(-1.0, min(1.0, cmd)) - got)
             state.actuator_ticks[j] = state.actuator_ticks[j] + 1 if error > limits.max_actuator_error else 0
             if state.actuator_ticks[j] >= persistent:
+                if j == COL:
+                    state.stuck_col = got
                 return (f"servo d_{Sticks._fields[j]} {error:.2f} from its command for "
                         f"{limits.persistence_s:g} s")
     return ""
