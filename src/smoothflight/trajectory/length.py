@@ -2,6 +2,9 @@
 
 The integrand |p'(u)| is evaluated as √Q(u), Q the quartic |p'(u)|² expanded once per segment:
 one Horner pass per node instead of three derivatives, which is what makes 10,000 segments cheap.
+Quartics are stored power-major, (5, n): each Horner pass then reads one contiguous row. The
+weighted sums over the nodes are ``einsum`` loops, not matrix products: numpy hands those to
+BLAS, whose threads spin for longer than these short sums take and slow a shared machine.
 """
 
 from __future__ import annotations
@@ -48,9 +51,9 @@ def panel_nodes(panels: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def quartic_lengths(quartics: np.ndarray, panels: int = 1) -> np.ndarray:
-    """∫₀¹ √Q by the 8-point rule on ``panels`` equal parts, for (n, 5) quartics Q = |p'|²."""
+    """∫₀¹ √Q by the 8-point rule on ``panels`` equal parts, for (5, n) quartics Q = |p'|²."""
     u, weights = panel_nodes(panels)
-    return quartic_sqrt(quartics[:, None, :], u) @ weights
+    return np.einsum("k,kn->n", weights, quartic_sqrt(quartics[:, None, :], u[:, None]))
 
 
 def gl_lengths(coefficients: np.ndarray, panels: int = 1) -> np.ndarray:
@@ -60,17 +63,22 @@ def gl_lengths(coefficients: np.ndarray, panels: int = 1) -> np.ndarray:
 
 
 def adaptive_lengths(coefficients: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """l_i by Eq. 3 and the panel count each segment needs for PANEL_TOLERANCE accuracy.
+    """l_i by Eq. 3 and the panel count each segment needs for PANEL_TOLERANCE accuracy
+    (:func:`panel_lengths` of the segments' quartics)."""
+    return panel_lengths(speed_norm_quartic(coefficients))
+
+
+def panel_lengths(quartics: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """∫₀¹ √Q and the panel count each of the (5, n) quartics needs for PANEL_TOLERANCE accuracy.
 
     A sharply bent spline piece has |p'| with branch points near [0, 1], where one 8-point rule
     errs by 1e-7; halving the panels until two counts agree restores full precision."""
-    quartics = speed_norm_quartic(coefficients)
     lengths = quartic_lengths(quartics)
     panels = np.ones(lengths.size, dtype=int)
     todo = np.arange(lengths.size)
     count = 1
     while todo.size and count < MAX_PANELS:
-        finer = quartic_lengths(quartics[todo], 2 * count)
+        finer = quartic_lengths(quartics[:, todo], 2 * count)
         refine = np.abs(finer - lengths[todo]) > PANEL_TOLERANCE * finer
         todo = todo[refine]
         lengths[todo] = finer[refine]
@@ -80,28 +88,28 @@ def adaptive_lengths(coefficients: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def speed_norm_quartic(coefficients: np.ndarray) -> np.ndarray:
-    """(n, 5) coefficients (highest power first) of Q(u) = |p'(u)|², so |p'| = √Q."""
-    slope = derivative_coefficients(coefficients)
-    a, b, c = slope[:, 0], slope[:, 1], slope[:, 2]
+    """(5, n) coefficients (highest power first) of Q(u) = |p'(u)|², so |p'| = √Q."""
+    # (3a, 2b, c) as contiguous (d, n) blocks, so the sums over the axes run along rows.
+    a, b, c = np.ascontiguousarray(np.moveaxis(derivative_coefficients(coefficients), 0, -1))
     return np.stack(
         [
-            (a * a).sum(axis=1),
-            2.0 * (a * b).sum(axis=1),
-            (b * b + 2.0 * a * c).sum(axis=1),
-            2.0 * (b * c).sum(axis=1),
-            (c * c).sum(axis=1),
-        ],
-        axis=1,
+            (a * a).sum(axis=0),
+            2.0 * (a * b).sum(axis=0),
+            (b * b + 2.0 * a * c).sum(axis=0),
+            2.0 * (b * c).sum(axis=0),
+            (c * c).sum(axis=0),
+        ]
     )
 
 
-def quartic_sqrt(quartic: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """√Q(u) elementwise; ``quartic`` broadcasts against ``u`` on its last axis of 5."""
-    q = quartic[..., 0] * u
-    q += quartic[..., 1]
-    for power in (2, 3, 4):
+def quartic_sqrt(quartic: np.ndarray, u: np.ndarray | float) -> np.ndarray:
+    """√Q(u) elementwise; ``quartic`` holds the five coefficients on its first axis, each
+    broadcasting against ``u``."""
+    q = quartic[0] * u
+    q += quartic[1]
+    for coefficient in quartic[2:]:
         q *= u
-        q += quartic[..., power]
+        q += coefficient
     np.maximum(q, 0.0, out=q)
     return np.sqrt(q, out=q)
 
@@ -158,22 +166,24 @@ def _turns_back(coefficients: np.ndarray, quartics: np.ndarray) -> np.ndarray:
             ],
             axis=1,
         )
-    inside = (candidates > 0.0) & (candidates < 1.0)
-    u = np.where(inside, candidates, 0.0)
-    at_roots = quartic_sqrt(quartics[:, None, :], u)
+    segment, column = np.nonzero((candidates > 0.0) & (candidates < 1.0))
+    quartic = quartics[:, segment]
     # The ends and one rule's nodes bound max |p'| well enough for a ratio of 1e-3.
-    largest = quartic_sqrt(quartics[:, None, :], np.concatenate([[0.0, 1.0], NODES_01])).max(axis=1)
-    return np.any(inside & (at_roots < KINK_RATIO * largest[:, None]), axis=1)
+    largest = quartic_sqrt(quartic[:, None, :], np.concatenate([[0.0, 1.0], NODES_01])[:, None]).max(axis=0)
+    near_zero = quartic_sqrt(quartic, candidates[segment, column]) < KINK_RATIO * largest
+    turns = np.zeros(quartics.shape[1], dtype=bool)
+    turns[segment[near_zero]] = True
+    return turns
 
 
 def segment_lengths(coefficients: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[tuple[float, ...]]]:
-    """l_i, panels and breaks of every segment: :func:`adaptive_lengths`, then the rare segment
+    """l_i, panels and breaks of every segment: :func:`panel_lengths`, then the rare segment
     that needs more than KINK_SEARCH_PANELS panels gets :func:`adaptive_breaks` (one panel per
     piece) instead."""
-    lengths, panels = adaptive_lengths(coefficients)
-    breaks: list[tuple[float, ...]] = [()] * lengths.size
     quartics = speed_norm_quartic(coefficients)
+    lengths, panels = panel_lengths(quartics)
+    breaks: list[tuple[float, ...]] = [()] * lengths.size
     for index in np.flatnonzero((panels > KINK_SEARCH_PANELS) | _turns_back(coefficients, quartics)):
-        lengths[index], breaks[index] = adaptive_breaks(quartics[index])
+        lengths[index], breaks[index] = adaptive_breaks(quartics[:, index])
         panels[index] = 1
     return lengths, panels, breaks

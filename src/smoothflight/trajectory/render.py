@@ -15,9 +15,9 @@ from enum import StrEnum
 import numpy as np
 
 from smoothflight.mission import V_EPSILON
-from smoothflight.trajectory.length import NODES, WEIGHTS, panel_nodes, quartic_sqrt, speed_norm_quartic
+from smoothflight.trajectory.length import NODES, panel_nodes, quartic_sqrt, speed_norm_quartic
 from smoothflight.trajectory.plan import Plan
-from smoothflight.trajectory.segment import Segment, SegmentKind, u_at_distance
+from smoothflight.trajectory.segment import GL8_NODES, GL8_WEIGHTS, Segment, SegmentKind, u_at_distance
 
 TABLE_INTERVALS = 16
 """Intervals of u per segment in the s(u) table that brackets Newton's root."""
@@ -26,6 +26,12 @@ NEWTON_TOLERANCE = 1e-12
 """Newton stops when |s(u) − s| ≤ this × l_i (as :func:`segment.u_at_distance`)."""
 
 NEWTON_ITERATIONS = 50
+
+RENDER_BLOCK = 16_384
+"""Samples rendered at once. Each temporary (128 kB) then stays in the core's cache, and the few
+MB a block needs are reused from the heap by the next block and the next call, where 100,000
+samples at once made the allocator hand them back to the OS and fault them in again (5,000
+page faults per call)."""
 
 
 class RenderMode(StrEnum):
@@ -37,8 +43,12 @@ class RenderMode(StrEnum):
 
 @dataclass(frozen=True)
 class PlanArrays:
-    """A plan's segments as arrays, prepared once per plan: positions (n, 4, 3), speeds (n, 4),
-    l_i, where each starts along the plan, the (n, 5) quartics |p'(u)|² and the s(u) table."""
+    """A plan's segments as arrays, prepared once per plan: positions (3, 4, n) (per NED axis,
+    the a, b, c, d rows), speeds (4, n), l_i, where each starts along the plan, the (5, n)
+    quartics |p'(u)|² and the s(u) table.
+
+    The segment index comes last so that a render gathers every coefficient as one contiguous
+    row of its samples, and each Horner pass runs over plain 1-D arrays."""
 
     positions: np.ndarray
     speeds: np.ndarray
@@ -46,8 +56,10 @@ class PlanArrays:
     starts: np.ndarray
     quartics: np.ndarray
     table_distance: np.ndarray
-    table_slope: np.ndarray
-    """s(u) and |p'(u)| at u = k / TABLE_INTERVALS per segment, (n, TABLE_INTERVALS + 1) each."""
+    """s(u) at u = k / TABLE_INTERVALS per segment, (n, TABLE_INTERVALS + 1)."""
+    table_inverse: np.ndarray
+    """(6, n · TABLE_INTERVALS): per table interval, 1 / its width in s and the coefficients
+    (c1 … c5) of the quintic τ ↦ fraction of the interval in u (:func:`_inverse_quintics`)."""
     scalar: np.ndarray
     """Segments the table cannot resolve — ``breaks`` (|p'| vanishes inside) or more panels than
     TABLE_INTERVALS — whose samples go to the FSM's scalar :func:`u_at_distance`."""
@@ -70,71 +82,114 @@ def plan_arrays(plan: Plan) -> PlanArrays:
     segments = plan.segments
     # Flat rows convert much faster than nested tuples.
     table = np.array([s.x + s.y + s.z + s.v + (s.length,) for s in segments], dtype=float)
-    positions = table[:, :12].reshape(-1, 3, 4).transpose(0, 2, 1)
-    speeds = table[:, 12:16]
+    positions = np.ascontiguousarray(table[:, :12].T).reshape(3, 4, -1)
+    cubics = positions.transpose(2, 1, 0)
+    speeds = np.ascontiguousarray(table[:, 12:16].T)
     lengths = table[:, 16]
     starts = np.concatenate([[0.0], np.cumsum(lengths)[:-1]])
-    quartics = speed_norm_quartic(positions)
-    distance, slope = _table(quartics)
+    quartics = speed_norm_quartic(cubics)
+    distance, inverse = _table(quartics)
     scalar = np.array([bool(s.breaks) or s.panels > TABLE_INTERVALS for s in segments])
-    return PlanArrays(positions, speeds, lengths, starts, quartics, distance, slope, scalar, segments)
+    return PlanArrays(positions, speeds, lengths, starts, quartics, distance, inverse, scalar, segments)
 
 
 def _table(quartics: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """s(u) and ds/du = |p'(u)| at u = k / TABLE_INTERVALS, k = 0 … TABLE_INTERVALS, each
-    interval integrated by Eq. 3's 8-point rule."""
+    """s(u) at u = k / TABLE_INTERVALS, k = 0 … TABLE_INTERVALS, each interval integrated by
+    Eq. 3's 8-point rule, and :attr:`PlanArrays.table_inverse`."""
     nodes, weights = panel_nodes(TABLE_INTERVALS)
-    norms = quartic_sqrt(quartics[:, None, :], nodes) * weights
-    pieces = norms.reshape(quartics.shape[0], TABLE_INTERVALS, NODES.size).sum(axis=2)
-    distance = np.concatenate([np.zeros((quartics.shape[0], 1)), np.cumsum(pieces, axis=1)], axis=1)
-    knots = np.linspace(0.0, 1.0, TABLE_INTERVALS + 1)
-    return distance, quartic_sqrt(quartics[:, None, :], knots)
+    norms = quartic_sqrt(quartics[:, None, :], nodes[:, None]) * weights[:, None]
+    pieces = norms.reshape(TABLE_INTERVALS, NODES.size, -1).sum(axis=1)
+    distance = np.concatenate([np.zeros((1, pieces.shape[1])), np.cumsum(pieces, axis=0)])
+    knots = np.linspace(0.0, 1.0, TABLE_INTERVALS + 1)[:, None]
+    q = quartics[:, None, :]
+    norm = quartic_sqrt(q, knots)
+    dq = ((4.0 * q[0] * knots + 3.0 * q[1]) * knots + 2.0 * q[2]) * knots + q[3]
+    return np.ascontiguousarray(distance.T), _inverse_quintics(distance, norm, dq)
 
 
-def _interval(distance: np.ndarray, base: np.ndarray, s: np.ndarray, guess: np.ndarray) -> np.ndarray:
-    """Index k of the table interval holding s, walking from ``guess`` (u ≈ s / l_i is close)."""
-    k = guess.astype(int)
-    last = TABLE_INTERVALS - 1
-    for _ in range(TABLE_INTERVALS):
-        down = (k > 0) & (distance[base + k] > s)
-        up = (k < last) & (distance[base + k + 1] <= s)
-        if not (down.any() or up.any()):
-            break
-        k = k - down + up
-    return k
+def _inverse_quintics(distance: np.ndarray, norm: np.ndarray, dq: np.ndarray) -> np.ndarray:
+    """:attr:`PlanArrays.table_inverse` from the (TABLE_INTERVALS + 1, n) s(u) table and
+    ``norm`` = |p'| = √Q and ``dq`` = Q' at its knots.
 
-
-def _inverse_hermite(
-    s: np.ndarray, s0: np.ndarray, s1: np.ndarray, slope0: np.ndarray, slope1: np.ndarray
-) -> np.ndarray:
-    """Fraction τ ∈ [0, 1] of a table interval at distance s, by cubic Hermite interpolation of
-    the inverse map u(s) (du/ds = 1/|p'|); linear where |p'| nearly vanishes at a knot."""
-    width = s1 - s0
+    Within an interval of width W in s, τ = (s − s_k) / W, the fraction f of the interval in u is
+    the quintic Hermite of the inverse map with its exact end slopes and curvatures: with
+    N = TABLE_INTERVALS, f' = N W / √Q (du/ds = Q^(-1/2)) and f'' = −(N/2) W² Q' / Q²
+    (d²u/ds² = −Q' / (2 Q²)). A sixth-order start, from which one Newton step nearly always
+    reaches NEWTON_TOLERANCE; linear (f = τ) where |p'| nearly vanishes at a knot."""
+    width = np.diff(distance, axis=0)
     safe_width = np.where(width > 0.0, width, 1.0)
-    tau = np.clip((s - s0) / safe_width, 0.0, 1.0)
     unit = safe_width * TABLE_INTERVALS
-    steep = (slope0 < 1e-3 * unit) | (slope1 < 1e-3 * unit)
-    m0 = unit / np.where(steep, 1.0, slope0)
-    m1 = unit / np.where(steep, 1.0, slope1)
-    t2, t3 = tau * tau, tau * tau * tau
-    hermite = (-2.0 * t3 + 3.0 * t2) + (t3 - 2.0 * t2 + tau) * m0 + (t3 - t2) * m1
-    return np.where(steep, tau, np.clip(hermite, 0.0, 1.0))
+    steep = (norm[:-1] < 1e-3 * unit) | (norm[1:] < 1e-3 * unit)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        m0, m1 = (np.where(steep, 1.0, unit / n) for n in (norm[:-1], norm[1:]))
+        n0, n1 = (
+            np.where(steep, 0.0, -0.5 * unit * safe_width * d / (n * n * n * n))
+            for n, d in ((norm[:-1], dq[:-1]), (norm[1:], dq[1:]))
+        )
+    # f = c1 τ + … + c5 τ⁵ with c1 = f'(0), c2 = f''(0) / 2; c3 … c5 meet f, f', f'' at τ = 1.
+    c2 = 0.5 * n0
+    rest = 1.0 - m0 - c2
+    slope_rest = m1 - m0 - n0
+    curvature_rest = n1 - n0
+    return np.stack(
+        [
+            1.0 / safe_width,
+            m0,
+            c2,
+            10.0 * rest - 4.0 * slope_rest + 0.5 * curvature_rest,
+            -15.0 * rest + 7.0 * slope_rest - curvature_rest,
+            6.0 * rest - 3.0 * slope_rest + 0.5 * curvature_rest,
+        ]
+    ).transpose(0, 2, 1).reshape(6, -1)
+
+
+def _interval(distance: np.ndarray, segment: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Index k of the table interval holding s (the last knot at or below it, at most
+    TABLE_INTERVALS − 1) and s(u_k): a binary search of every sample's row of the
+    (n, TABLE_INTERVALS + 1) table ``distance`` in lockstep."""
+    flat = distance.ravel()
+    base = segment * (TABLE_INTERVALS + 1)
+    k = np.zeros_like(segment)
+    step = TABLE_INTERVALS // 2
+    while step:
+        k += step * (np.take(flat, base + k + step) <= s)
+        step //= 2
+    return k, np.take(flat, base + k)
+
+
+def _inverse_fraction(inverse: np.ndarray, s: np.ndarray, s0: np.ndarray) -> np.ndarray:
+    """Fraction in u ∈ [0, 1] of a table interval at distance s (the interval's gathered
+    :attr:`PlanArrays.table_inverse` columns, starting at s0)."""
+    scale, *coefficients = inverse
+    tau = (s - s0) * scale
+    np.clip(tau, 0.0, 1.0, out=tau)
+    fraction = coefficients[-1] * tau
+    for coefficient in reversed(coefficients[:-1]):
+        fraction += coefficient
+        fraction *= tau
+    return np.clip(fraction, 0.0, 1.0, out=fraction)
 
 
 def _length_between(quartics: np.ndarray, u0: np.ndarray, u1: np.ndarray) -> np.ndarray:
-    """∫_{u0}^{u1} |p'| by one 8-point rule: exact to rounding within one table interval."""
+    """∫_{u0}^{u1} |p'| by one 8-point rule (Eq. 3): exact to rounding within one table interval.
+
+    One node at a time: each pass runs over 1-D rows of the block, with no (m, 8) temporaries."""
     half = 0.5 * (u1 - u0)
-    nodes = (0.5 * (u1 + u0))[:, None] + half[:, None] * NODES
-    return half * (quartic_sqrt(quartics[:, None, :], nodes) @ WEIGHTS)
+    mid = 0.5 * (u1 + u0)
+    total = np.zeros_like(half)
+    for node, weight in zip(GL8_NODES, GL8_WEIGHTS, strict=True):
+        norm = quartic_sqrt(quartics, mid + half * node)
+        norm *= weight
+        total += norm
+    return half * total
 
 
-def _next_error(quartics: np.ndarray, u: np.ndarray, error: np.ndarray) -> np.ndarray:
-    """Newton's predicted error after a step from ``error``: f''/(2 f'²) e², f' = √Q, f'' = Q'/(2√Q)."""
+def _next_error(quartics: np.ndarray, u: np.ndarray, norm: np.ndarray, error: np.ndarray) -> np.ndarray:
+    """Newton's predicted error after a step from ``error``: f''/(2 f'²) e², f' = √Q = ``norm``,
+    f'' = Q'/(2√Q)."""
     q = quartics
-    dq = ((4.0 * q[:, 0] * u + 3.0 * q[:, 1]) * u + 2.0 * q[:, 2]) * u + q[:, 3]
-    value = ((q[:, 0] * u + q[:, 1]) * u + q[:, 2]) * u * u + q[:, 3] * u + q[:, 4]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.abs(dq) / (4.0 * np.maximum(value, 0.0) ** 1.5) * error * error
+    dq = ((4.0 * q[0] * u + 3.0 * q[1]) * u + 2.0 * q[2]) * u + q[3]
+    return np.abs(dq) * (error * error) / (4.0 * norm * norm * norm)
 
 
 def _newton_step(
@@ -147,33 +202,32 @@ def _newton_step(
     converged = np.abs(error) <= tolerance
     low = np.where(error < 0.0, u, low)
     high = np.where(error > 0.0, u, high)
+    norm = quartic_sqrt(quartics, u)
     with np.errstate(divide="ignore", invalid="ignore"):
-        step = u - error / quartic_sqrt(quartics, u)
+        step = u - error / norm
+        predicted = _next_error(quartics, u, norm, error) <= 0.01 * tolerance
     inside = (step > low) & (step < high)
     new = np.where(converged, u, np.where(inside, step, 0.5 * (low + high)))
-    predicted = inside & (_next_error(quartics, u, error) <= 0.01 * tolerance)
-    return new, low, high, converged | predicted
+    return new, low, high, converged | (inside & predicted)
 
 
 def u_at_distances(arrays: PlanArrays, segment: np.ndarray, s: np.ndarray) -> np.ndarray:
     """u with s(u) = s for every (segment, s) pair, ``s`` the distance within the segment
     (clipped to [0, l_i]): Newton on the Gauss-Legendre length (Guenter & Parent [10]).
 
-    A table of s(u) on TABLE_INTERVALS intervals brackets each root and gives a fourth-order
-    starting point; Newton integrates only from the bracket's left end, bisects whenever a step
-    would leave the bracket (|p'| near 0), and stops once |s(u) − s| ≤ NEWTON_TOLERANCE l_i is
-    met or predicted (with a 100× margin) for the step just taken."""
-    lengths = arrays.lengths[segment]
+    A table of s(u) on TABLE_INTERVALS intervals brackets each root and gives a sixth-order
+    starting point (:func:`_inverse_quintics`); Newton integrates only from the bracket's left
+    end, bisects whenever a step would leave the bracket (|p'| near 0), and stops once
+    |s(u) − s| ≤ NEWTON_TOLERANCE l_i is met or predicted (with a 100× margin) for the step just
+    taken."""
+    lengths = np.take(arrays.lengths, segment)
     s = np.clip(s, 0.0, lengths)
-    distance, slopes = arrays.table_distance.ravel(), arrays.table_slope.ravel()
-    base = segment * (TABLE_INTERVALS + 1)
-    k = _interval(distance, base, s, np.minimum(s / lengths * TABLE_INTERVALS, TABLE_INTERVALS - 1))
-    s_origin = distance[base + k]
-    tau = _inverse_hermite(s, s_origin, distance[base + k + 1], slopes[base + k], slopes[base + k + 1])
+    k, s_origin = _interval(arrays.table_distance, segment, s)
+    inverse = np.take(arrays.table_inverse, segment * TABLE_INTERVALS + k, axis=1)
     origin = k / TABLE_INTERVALS
-    low, high = origin.copy(), (k + 1) / TABLE_INTERVALS
-    u = origin + tau / TABLE_INTERVALS
-    quartics = arrays.quartics[segment]
+    low, high = origin, origin + 1.0 / TABLE_INTERVALS
+    u = origin + _inverse_fraction(inverse, s, s_origin) / TABLE_INTERVALS
+    quartics = np.take(arrays.quartics, segment, axis=1)
     tolerance = NEWTON_TOLERANCE * lengths
     # The first step runs on whole arrays (most samples finish there); later ones on the rest.
     u, low, high, done = _newton_step(quartics, origin, s_origin, s, tolerance, u, low, high)
@@ -182,13 +236,13 @@ def u_at_distances(arrays: PlanArrays, segment: np.ndarray, s: np.ndarray) -> np
         if active.size == 0:
             break
         u[active], low[active], high[active], done = _newton_step(
-            quartics[active], origin[active], s_origin[active], s[active], tolerance[active],
+            quartics[:, active], origin[active], s_origin[active], s[active], tolerance[active],
             u[active], low[active], high[active],
         )
         active = active[~done]
     u[s <= 0.0] = 0.0
     u[s >= lengths] = 1.0
-    for index in np.flatnonzero(arrays.scalar[segment]):
+    for index in np.flatnonzero(np.take(arrays.scalar, segment)):
         u[index] = u_at_distance(arrays.segments[segment[index]], float(s[index]))
     return u
 
@@ -197,20 +251,27 @@ def locate(arrays: PlanArrays, distance: np.ndarray) -> tuple[np.ndarray, np.nda
     """The segment, and the distance within it, of each distance along the whole plan."""
     last = arrays.lengths.size - 1
     segment = np.clip(np.searchsorted(arrays.starts, distance, side="right") - 1, 0, last)
-    return segment, np.minimum(distance - arrays.starts[segment], arrays.lengths[segment])
+    return segment, np.minimum(distance - np.take(arrays.starts, segment), np.take(arrays.lengths, segment))
 
 
 def evaluate(arrays: PlanArrays, segment: np.ndarray, u: np.ndarray) -> np.ndarray:
     """(m, 3) NED positions p_xi(u)."""
-    c = arrays.positions[segment]
-    uu = u[:, None]
-    return ((c[:, 0] * uu + c[:, 1]) * uu + c[:, 2]) * uu + c[:, 3]
+    position = np.empty((u.size, 3))
+    for axis, (a, b, c, d) in enumerate(np.take(arrays.positions, segment, axis=2)):
+        value = a * u
+        value += b
+        value *= u
+        value += c
+        value *= u
+        value += d
+        position[:, axis] = value
+    return position
 
 
 def scheduled_speeds(arrays: PlanArrays, segment: np.ndarray, sigma: np.ndarray) -> np.ndarray:
     """p_vi(σ), never below v_ε (§5)."""
-    c = arrays.speeds[segment]
-    value = ((c[:, 0] * sigma + c[:, 1]) * sigma + c[:, 2]) * sigma + c[:, 3]
+    a, b, c, d = np.take(arrays.speeds, segment, axis=1)
+    value = ((a * sigma + b) * sigma + c) * sigma + d
     return np.maximum(value, V_EPSILON)
 
 
@@ -220,14 +281,32 @@ def sample_distances(
     mode: RenderMode = RenderMode.ARC_LENGTH,
     arrays: PlanArrays | None = None,
 ) -> PathSamples:
-    """Render ``plan`` at the given distances from its start (m), clipped to the plan."""
+    """Render ``plan`` at the given distances from its start (m), clipped to the plan, in blocks
+    of RENDER_BLOCK samples."""
     arrays = arrays if arrays is not None else plan_arrays(plan)
-    distance = np.clip(np.asarray(distance_m, dtype=float), 0.0, float(arrays.lengths.sum()))
+    total = float(arrays.lengths.sum())
+    distance = np.clip(np.asarray(distance_m, dtype=float), 0.0, total)
+    segment = np.empty(distance.size, dtype=np.intp)
+    u, speed = np.empty(distance.size), np.empty(distance.size)
+    position = np.empty((distance.size, 3))
+    for start in range(0, distance.size, RENDER_BLOCK):
+        block = slice(start, start + RENDER_BLOCK)
+        segment[block], u[block], position[block], speed[block] = _render_block(
+            arrays, distance[block], total, mode
+        )
+    return PathSamples(distance, segment, u, position, speed)
+
+
+def _render_block(
+    arrays: PlanArrays, distance: np.ndarray, total: float, mode: RenderMode
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Segment, u, NED position and scheduled p_v at each distance (already clipped to [0, total])."""
     segment, s = locate(arrays, distance)
-    sigma = s / arrays.lengths[segment]
+    # The plan's end is the last segment's end (u = 1), whatever the rounding of the starts' sums.
+    s[distance == total] = arrays.lengths[-1]
+    sigma = s / np.take(arrays.lengths, segment)
     u = u_at_distances(arrays, segment, s) if mode is RenderMode.ARC_LENGTH else sigma
-    position = evaluate(arrays, segment, u)
-    return PathSamples(distance, segment, u, position, scheduled_speeds(arrays, segment, sigma))
+    return segment, u, evaluate(arrays, segment, u), scheduled_speeds(arrays, segment, sigma)
 
 
 def sample_plan(
@@ -267,6 +346,6 @@ def paper_departure(plan: Plan, spacing_m: float = 0.05) -> PaperDeparture:
     if not flight.any():
         return PaperDeparture(0.0, 0.0, 0.0)
     segment, u = paper.segment[flight], paper.u[flight]
-    error = quartic_sqrt(arrays.quartics[segment], u) / arrays.lengths[segment] - 1.0
+    error = quartic_sqrt(arrays.quartics[:, segment], u) / arrays.lengths[segment] - 1.0
     offset = np.linalg.norm(paper.position_ned_m[flight] - exact.position_ned_m[flight], axis=1)
     return PaperDeparture(float(np.abs(error).max()), float(np.sqrt(np.mean(error**2))), float(offset.max()))

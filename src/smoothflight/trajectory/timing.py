@@ -106,12 +106,17 @@ def minimum_speeds(schedules: np.ndarray) -> np.ndarray:
 
 def _gl_inverse_integrals(schedules: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """∫₀¹ dσ / p_v by composite 8-point Gauss-Legendre, and which segments converged."""
-    a, b, c, d = (column[:, None] for column in schedules.T)
+    # One contiguous row per coefficient, evaluated at a column of nodes: (nodes, segments)
+    # arrays, summed by einsum rather than a matrix product, whose BLAS threads cost more than
+    # they save here (see length.py).
+    cubics = np.ascontiguousarray(schedules.T)
 
     def integral(panels: int, rows: np.ndarray) -> np.ndarray:
         nodes, weights = panel_nodes(panels)
-        values = ((a[rows] * nodes + b[rows]) * nodes + c[rows]) * nodes + d[rows]
-        return (1.0 / values) @ weights
+        a, b, c, d = cubics[:, rows]
+        sigma = nodes[:, None]
+        values = ((a * sigma + b) * sigma + c) * sigma + d
+        return np.einsum("k,kn->n", weights, 1.0 / values)
 
     everything = np.arange(schedules.shape[0])
     result = integral(1, everything)
