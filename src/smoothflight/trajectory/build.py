@@ -8,6 +8,10 @@ so the vertical legs never bend the horizontal curve.
 
 from __future__ import annotations
 
+import functools
+import itertools
+import operator
+
 import numpy as np
 
 from smoothflight.errors import MissionError
@@ -21,6 +25,11 @@ from smoothflight.trajectory.timing import minimum_speeds, traversal_times
 
 DEFAULT_OPTIONS = PlanOptions()
 """Catmull-Rom positions, extrapolated ends, ramp speeds."""
+
+_NEW_SEGMENT = functools.partial(tuple.__new__, Segment)
+"""A Segment from one tuple of all its fields, as ``Segment._make`` but without its Python frame."""
+
+_WAYPOINT_FIELDS = operator.attrgetter("x", "y", "alt", "v")
 
 SPEED_LIMIT_RTOL = 1e-9
 """Relative slack of the max_speed check: a schedule ending exactly at the limit may evaluate a
@@ -38,8 +47,11 @@ def _vertical_coefficients(bottom: Waypoint, top: Waypoint, climbing: bool) -> n
 
 def _flight_arrays(flight: tuple[Waypoint, ...], options: PlanOptions) -> tuple[np.ndarray, np.ndarray]:
     """Position coefficients (n, 4, 3) and waypoint speeds (n + 1,) of the flight segments."""
-    table = np.array([(w.x, w.y, -w.alt, w.v) for w in flight], dtype=float)
+    table = np.fromiter(
+        itertools.chain.from_iterable(map(_WAYPOINT_FIELDS, flight)), float, 4 * len(flight)
+    ).reshape(-1, 4)
     points = table[:, :3]
+    np.negative(points[:, 2], out=points[:, 2])  # NED z = -alt
     if options.position is PositionMode.LINEAR:
         coefficients = linear_coefficients(points)
     else:
@@ -51,18 +63,20 @@ def _segments(
     kinds: list[SegmentKind], positions: np.ndarray, schedules: np.ndarray, lengths: np.ndarray,
     times: np.ndarray, panels: np.ndarray, breaks: list[tuple[float, ...]],
 ) -> tuple[Segment, ...]:
-    """Freeze the arrays into Segments; ``map(tuple, …)`` and ``Segment._make`` (tuple.__new__)
-    keep the per-segment work in C."""
-    axes = [map(tuple, positions[:, :, axis].tolist()) for axis in range(3)]
-    return tuple(
-        map(
-            Segment._make,
-            zip(
-                kinds, *axes, map(tuple, schedules.tolist()), lengths.tolist(), times.tolist(),
-                range(len(kinds)), panels.tolist(), breaks, strict=True,
-            ),
-        )
+    """Freeze the arrays into Segments with no Python code per segment (10,000 of them in a long
+    plan): one ``tolist`` makes every coefficient a float, and the rest runs in C."""
+    count = len(kinds)
+    # Each row holds a segment's x, y, z and v cubics, (a, b, c, d) each. zip(it, it, it, it) of
+    # one iterator groups the flat values four by four; ``cubics`` passed four times to the outer
+    # zip then hands each segment its x, y, z and v tuples in turn.
+    rows = np.concatenate([positions.transpose(0, 2, 1).reshape(count, 12), schedules], axis=1)
+    values = iter(rows.ravel().tolist())
+    cubics = zip(values, values, values, values, strict=True)
+    fields = zip(
+        kinds, cubics, cubics, cubics, cubics, lengths.tolist(), times.tolist(), range(count),
+        panels.tolist(), breaks, strict=True,
     )
+    return tuple(map(_NEW_SEGMENT, fields))
 
 
 def build_plan(mission: Mission, options: PlanOptions = DEFAULT_OPTIONS) -> Plan:
