@@ -87,6 +87,19 @@ def test_a_short_mission_on_the_estimate_flies_every_state_and_passes_the_flight
     assert flight.log.meta["estimator"] == "ekf"
 
 
+def test_mean_nees_is_taken_airborne_where_the_filter_model_holds():
+    # The skids' reaction stops the vehicle within a plant sub-step at touchdown: an impulse the
+    # IMU-driven filter cannot contain, whose one or two ticks reach NEES in the thousands. The
+    # reported mean is over the airborne flight samples, the rows ``log["contact"] == 0``.
+    log = short_flight().log
+    samples = flight_samples(log)
+    airborne = samples & (log["contact"] == 0)
+    assert 0 < airborne.sum() < samples.sum()
+    nees = log["nees"]
+    assert estimate_metrics(log).nees_mean == float(nees[airborne].mean())
+    assert nees[samples & (log["contact"] == 1)].max() > 100.0 * np.median(nees[airborne])
+
+
 def test_rows_are_nan_until_the_ground_initialisation_and_finite_from_runup_on():
     log = short_flight().log
     resting = np.isin(log["m0"], (int(Mode.OFF), int(Mode.GROUND)))

@@ -117,6 +117,9 @@ class EstimateMetrics:
     velocity_rms_m_s: float
     attitude_rms_rad: float
     nees_mean: float
+    """Mean NEES over the airborne flight samples (contact 0). On the skids the plant's ground
+    reaction stops the vehicle within a sub-step, an impulse no IMU-driven filter model contains:
+    the touchdown ticks alone reach NEES ≈ 40,000 and would double a flight's mean."""
     samples: int
 
     @property
@@ -137,6 +140,10 @@ def _rms_norm(errors: np.ndarray) -> float:
     return float(np.sqrt(np.mean(np.sum(errors * errors, axis=1))))
 
 
+def _airborne_mean(values: np.ndarray, airborne: np.ndarray) -> float:
+    return float(values[airborne].mean()) if airborne.any() else math.nan
+
+
 def estimate_metrics(log: FlightLog) -> EstimateMetrics | None:
     """E of the estimate and the estimation errors; None for a run on the true state."""
     if log.estimate is None:
@@ -152,6 +159,6 @@ def estimate_metrics(log: FlightLog) -> EstimateMetrics | None:
         _rms_norm(error[:, 0:3]),
         _rms_norm(error[:, 3:6]),
         _rms_norm(error[:, 6:9]),
-        float(log["nees"][mask].mean()),
+        _airborne_mean(log["nees"], mask & (log["contact"] == 0)),
         m,
     )
