@@ -8,7 +8,6 @@ so the vertical legs never bend the horizontal curve.
 
 from __future__ import annotations
 
-import functools
 import itertools
 import operator
 
@@ -25,9 +24,6 @@ from smoothflight.trajectory.timing import minimum_speeds, traversal_times
 
 DEFAULT_OPTIONS = PlanOptions()
 """Catmull-Rom positions, extrapolated ends, ramp speeds."""
-
-_NEW_SEGMENT = functools.partial(tuple.__new__, Segment)
-"""A Segment from one tuple of all its fields, as ``Segment._make`` but without its Python frame."""
 
 _WAYPOINT_FIELDS = operator.attrgetter("x", "y", "alt", "v")
 
@@ -76,7 +72,8 @@ def _segments(
         kinds, cubics, cubics, cubics, cubics, lengths.tolist(), times.tolist(), range(count),
         panels.tolist(), breaks, strict=True,
     )
-    return tuple(map(_NEW_SEGMENT, fields))
+    # tuple.__new__(Segment, fields) is what Segment._make does, without its Python frame.
+    return tuple(map(tuple.__new__, itertools.repeat(Segment), fields))
 
 
 def build_plan(mission: Mission, options: PlanOptions = DEFAULT_OPTIONS) -> Plan:
