@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import itertools
 import operator
+import struct
 
 import numpy as np
 
@@ -60,14 +61,13 @@ def _segments(
     times: np.ndarray, panels: np.ndarray, breaks: list[tuple[float, ...]],
 ) -> tuple[Segment, ...]:
     """Freeze the arrays into Segments with no Python code per segment (10,000 of them in a long
-    plan): one ``tolist`` makes every coefficient a float, and the rest runs in C."""
+    plan): everything below iterates in C."""
     count = len(kinds)
-    # Each row holds a segment's x, y, z and v cubics, (a, b, c, d) each. zip(it, it, it, it) of
-    # one iterator groups the flat values four by four; ``cubics`` passed four times to the outer
-    # zip then hands each segment its x, y, z and v tuples in turn.
+    # Each row holds a segment's x, y, z and v cubics, (a, b, c, d) each; iter_unpack reads the
+    # rows' bytes as one (a, b, c, d) tuple of floats after another, and ``cubics`` passed four
+    # times to zip hands each segment its x, y, z and v tuples in turn.
     rows = np.concatenate([positions.transpose(0, 2, 1).reshape(count, 12), schedules], axis=1)
-    values = iter(rows.ravel().tolist())
-    cubics = zip(values, values, values, values, strict=True)
+    cubics = struct.iter_unpack("4d", rows)
     fields = zip(
         kinds, cubics, cubics, cubics, cubics, lengths.tolist(), times.tolist(), range(count),
         panels.tolist(), breaks, strict=True,
