@@ -9,13 +9,15 @@ from __future__ import annotations
 import functools
 import math
 from concurrent.futures import ProcessPoolExecutor
+from importlib import resources
 
 import numpy as np
 import pytest
 import yaml
 
+from smoothflight.control.gains import load_config
 from smoothflight.control.manual import Sticks
-from smoothflight.fsm import Mode
+from smoothflight.fsm import FsmConfig, Mode
 from smoothflight.mission import mission_from_mapping
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
@@ -41,6 +43,7 @@ from smoothflight.sim.faults import (
 from smoothflight.sim.loop import EndReason, Envelope, SimSettings, fly, time_limit_s
 from smoothflight.sim.metrics import flight_metrics
 from smoothflight.trajectory.build import build_plan
+from tests.sim.synthetic import synthetic_log
 
 TS = 0.02
 HOP = {
@@ -161,6 +164,18 @@ def test_a_bad_fault_is_refused_naming_the_fault_and_item(make, words):
         make()
 
 
+def test_touchdown_speeds_are_those_before_the_last_touchdown_even_if_the_skids_lift_off_after():
+    # Level attitude, heading north: NED velocity = body velocity. The touchdown is tick 2 → 3;
+    # the run's last tick (4) is airborne again (a bounce), which must not hide the touchdown.
+    rows = [
+        {"w": 0.3, "u": 0.1}, {"w": 0.6, "u": 0.4, "v": 0.3}, {"w": 0.8, "u": 1.2, "v": 0.5},
+        {"contact": 1.0}, {"w": -0.1},
+    ]
+    sink, across = ft.touchdown_speeds_mps(synthetic_log(rows))
+    assert sink == pytest.approx(0.8) and across == pytest.approx(1.3)
+    assert ft.touchdown_speeds_mps(synthetic_log(rows[:3])) == (0.0, 0.0)  # never touched down
+
+
 # --- flights ---------------------------------------------------------------------------------------
 
 
@@ -208,22 +223,72 @@ def test_power_loss_below_hover_power_ends_in_the_safe_landing_the_monitor_comma
     assert ft.touchdown_speeds_mps(log)[0] <= ft.MAX_SINK_MPS
 
 
-def test_a_stuck_lateral_servo_is_logged_as_held_and_ends_in_a_safe_landing():
+def test_a_stuck_lateral_servo_is_logged_as_held_and_lands_at_once_without_the_hold():
     flight = hop_flight(Faults(stuck=(StuckActuator("lat", HOVER_START_S),)))
     log = flight.log
     k = round(HOVER_START_S / TS)
     assert np.all(log["d_lat"][k:] == log["d_lat"][k])
     assert "servo d_lat" in flight.safe_landing
+    # A stuck cyclic cannot hold the position: Descent follows as soon as the braking reference
+    # has stopped, well inside the 2 s hold of the other safe landings.
+    commanded, descent = (e for e in flight.events if e.reason.startswith("safe landing"))
+    assert descent.target is Mode.DESCENT and "cannot hold" in descent.reason
+    assert descent.t_s - commanded.t_s < SimSettings().fsm.safe_hold_s / 2
     assert ft.outcome(flight)[0] is ft.Outcome.SAFE
 
 
-def test_a_stuck_collective_cannot_descend_and_the_envelope_ends_the_run_with_its_reason():
-    envelope = Envelope(max_distance_m=3.0)
-    flight = hop_flight(Faults(stuck=(StuckActuator("col", HOVER_START_S),)), envelope=envelope)
+def test_a_stuck_collective_lands_softly_on_rotor_speed():
+    flight = hop_flight(Faults(stuck=(StuckActuator("col", HOVER_START_S),)))
     log = flight.log
     k = round(HOVER_START_S / TS)
     assert np.all(log["d_col"][k:] == log["d_col"][k])
-    assert "WP_land" in flight.states  # the landing starts, but the vehicle stays up
+    assert "servo d_col" in flight.safe_landing
+    assert flight.states[-4:] == ("Hover", "Hover", "Descent", "End")
+    result, detail = ft.outcome(flight)
+    assert result is ft.Outcome.SAFE, detail
+    sink, across = ft.touchdown_speeds_mps(log)
+    assert sink <= 0.5 and across <= 0.5  # the descent's 0.3 m/s, not a fall
+    # The height is flown on the rotor: slower than nominal to sink at 1 m/s (thrust ∝ Ω²),
+    # back up for the 0.3 m/s of the last metre.
+    omega_nom = prm.load_params().mr_nominal_speed_rad_s
+    descent = log["m0"] == Mode.DESCENT
+    fast = descent & (log["vz_fsm"] == SimSettings().fsm.safe_descent_speed_mps)
+    slow = descent & (log["vz_fsm"] == SimSettings().fsm.descent_speed_mps)
+    assert fast.any() and slow.any()
+    assert np.median(log["Omega"][fast]) < np.median(log["Omega"][slow]) < omega_nom
+    assert log["Omega"][fast].max() < 0.97 * omega_nom
+
+
+def test_a_collective_stuck_high_hovers_on_the_rotor_speed_of_its_thrust_without_a_rotor_trip():
+    # Stuck at 0.65, above the 0.546 hover trim: at a fixed collective T ∝ Ω², so the hover needs
+    # Ω = Ω_nom √(g / (g + K_col Δδ)) (K_col: climb acceleration per unit collective, gains.yaml),
+    # below the monitor's 0.9 Ω_nom; the safe landing's reason stays the servo.
+    hold_s = 10.0
+    faults = Faults(stuck=(StuckActuator("col", HOVER_START_S, value=0.65),))
+    flight = fly(hop_plan(), SimSettings(seed=0, faults=faults, fsm=FsmConfig(safe_hold_s=hold_s)))
+    log = flight.log
+    config = load_config()
+    k_col = yaml.safe_load(
+        resources.files("smoothflight").joinpath("data", "gains.yaml").read_text()
+    )["design"]["model"]["k_col_mps2"]
+    g, omega_nom = config.g_mps2, config.trim.omega_radps
+    expected = omega_nom * math.sqrt(g / (g + k_col * (0.65 - config.trim.sticks.col)))
+    assert expected < 0.9 * omega_nom
+    held = next(e for e in flight.events if e.reason.startswith("safe landing: held"))
+    settled = (log["t"] > held.t_s - 2.0) & (log["t"] < held.t_s)
+    assert np.mean(log["Omega"][settled]) == pytest.approx(expected, rel=0.02)
+    assert [e.reason for e in flight.events if "commanded" in e.reason] == [
+        f"safe landing commanded: {flight.safe_landing}"
+    ]
+    assert flight.safe_landing.startswith("servo d_col")
+    assert ft.outcome(flight)[0] is ft.Outcome.SAFE
+
+
+def test_the_envelope_ends_a_run_the_monitor_cannot_save_with_its_reason():
+    # The collective stuck full up: even at the lowest Ω_c (0.8 Ω_nom) the thrust exceeds the
+    # weight, and the vehicle climbs away from the reference.
+    envelope = Envelope(max_distance_m=3.0)
+    flight = hop_flight(Faults(stuck=(StuckActuator("col", HOVER_START_S, value=1.0),)), envelope=envelope)
     assert flight.end is EndReason.DISTANCE and "from the reference" in flight.detail
     assert np.isfinite(flight.log.data).all()
     assert ft.outcome(flight)[0] is ft.Outcome.LOST

@@ -46,6 +46,10 @@ class FsmConfig:
     """Hover time, once stopped, after a safe-landing command before the descent starts."""
     safe_descent_speed_mps: float = 1.0
     """A safe landing's sink rate until it slows to ``descent_speed_mps`` for the last metre."""
+    descent_lead_m: float = 0.1
+    """Descent's reference stays at most this far below the vehicle (4 × the fault-free tracking lag
+    of 2.5 cm, 0.042 m at most on the EKF's estimate): a vehicle held up by an updraft is asked to
+    sink at the descent speed, not at a rate that grows with the time it is held (docs/faults.md)."""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "render", RenderMode(self.render))
@@ -56,7 +60,9 @@ class FsmConfig:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):
                 raise FsmConfigError(f"FsmConfig: {name} must be finite and positive, got {value}")
-        for name in ("ground_time_s", "descent_start_height_m", "rejoin_hold_s", "safe_hold_s"):
+        for name in (
+            "ground_time_s", "descent_start_height_m", "rejoin_hold_s", "safe_hold_s", "descent_lead_m",
+        ):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 raise FsmConfigError(f"FsmConfig: {name} must be finite and not negative, got {value}")

@@ -35,6 +35,9 @@ class VehicleReport(NamedTuple):
     height_agl_m: float = math.nan
     safe_landing: str = ""
     """A monitor's command to hold, then land where the vehicle is; the text is the reason logged."""
+    cannot_hold: bool = False
+    """With ``safe_landing``: the vehicle cannot hold its position (a cyclic servo stuck), so the
+    safe landing descends as soon as its reference has stopped, without the hold."""
 
 
 class Outputs(NamedTuple):

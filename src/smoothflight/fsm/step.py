@@ -338,6 +338,9 @@ def _hover(state: FsmState, report: VehicleReport) -> tuple[FsmState, Outputs]:
     machine = state.machine
     t_h = state.ticks * machine.ts
     if state.aborted:
+        if report.cannot_hold:
+            reason = "safe landing: the vehicle cannot hold its position, no hold"
+            return _descend(state, 0.0, 1, _logged(state, _DESCENT, reason), True)
         hold = machine.config.safe_hold_s
         if t_h >= hold - TIME_SLACK_S:
             return _descend(state, 0.0, 1, _logged(state, _DESCENT, f"safe landing: held {hold:g} s"), True)
@@ -418,10 +421,17 @@ def _descend(
 
 
 def _descent(state: FsmState, report: VehicleReport) -> tuple[FsmState, Outputs]:
-    """Descent until touchdown is reported (§6.5: "guidance by an independent sensor")."""
+    """Descent until touchdown is reported (§6.5: "guidance by an independent sensor"). The
+    reference waits for a vehicle more than ``descent_lead_m`` above it: where the ground is, is
+    not known, and a reference sinking on below a vehicle held up would ask for a sink rate that
+    grows with the time it is held (the vehicle drops at that rate when the updraft ends)."""
     if report.touchdown:
         return _touchdown(state, report, "touchdown reported")
-    return _descend(state, state.v, state.ticks + 1, state.events, state.aborted)
+    new, out = _descend(state, state.v, state.ticks + 1, state.events, state.aborted)
+    lowest = report.z + state.machine.config.descent_lead_m
+    if new.z > lowest:
+        return new._replace(z=lowest), out._replace(z=lowest)
+    return new, out
 
 
 def _touchdown(state: FsmState, report: VehicleReport, reason: str) -> tuple[FsmState, Outputs]:

@@ -9,11 +9,17 @@ got — and trips on the first of:
 - |φ| or |θ| above ``max_tilt_rad`` (45°: the worst example reaches 32°; the envelope ends at 60°);
 - the rotor below ``min_rotor_speed_ratio`` of nominal for ``persistence_s`` (0.9: flights hold
   it above 0.977);
-- a servo more than ``max_actuator_error`` from its command (clipped to [−1, 1]) for ``persistence_s``.
+- a servo more than ``max_actuator_error`` from its command (clipped to [−1, 1]) for ``persistence_s``
+  (0.02, 1 % of the travel: a servo following its command is exact here, and no saturation case
+  of the fault table leaves one off by anything; 0.05 found a cyclic stuck near trim up to 13 s
+  late, 0.02 about 2 s sooner).
 
 It is armed in Takeoff, Hover and WP_follow, the states a safe landing acts on; once tripped the
-loop keeps sending the reason (``VehicleReport.safe_landing``). The simulator's ``Envelope`` stays
-the judge of the true state: it ends a run the monitor could not save.
+loop keeps sending the reason (``VehicleReport.safe_landing``), and what the trip means for the
+flight: a stuck collective (``stuck_col``: the autopilot flies the height on rotor speed) or a
+stuck cyclic (``cannot_hold``: the vehicle cannot hold its position, the FSM lands without the
+hold). The simulator's ``Envelope`` stays the judge of the true state: it ends a run the monitor
+could not save.
 """
 
 from __future__ import annotations
@@ -26,6 +32,7 @@ from smoothflight.fsm import Mode, Outputs
 from smoothflight.plant import state as st
 
 COL = Sticks._fields.index("col")
+CYCLIC = frozenset({Sticks._fields.index("lon"), Sticks._fields.index("lat")})
 ARMED_MODES = frozenset({int(Mode.TAKEOFF), int(Mode.HOVER), int(Mode.WP_FOLLOW)})
 
 
@@ -36,14 +43,14 @@ class HealthLimits:
     max_distance_m: float = 10.0
     max_tilt_rad: float = math.radians(45.0)
     min_rotor_speed_ratio: float = 0.9
-    max_actuator_error: float = 0.05
+    max_actuator_error: float = 0.02
     persistence_s: float = 0.5
 
 
 class HealthState:
     """Ticks each persistent condition has held so far, and the ticks that make it persistent."""
 
-    __slots__ = ("actuator_ticks", "persistent_ticks", "rotor_ticks", "stuck_col")
+    __slots__ = ("actuator_ticks", "cannot_hold", "persistent_ticks", "rotor_ticks", "stuck_col")
 
     def __init__(self, limits: HealthLimits, ts: float) -> None:
         self.persistent_ticks = math.ceil(limits.persistence_s / ts - 1e-9)
@@ -52,6 +59,9 @@ class HealthState:
         self.stuck_col: float | None = None
         """Where the collective servo was when the monitor found it off its command (the
         autopilot then flies the height on rotor speed); None while it follows."""
+        self.cannot_hold = False
+        """A cyclic servo found off its command: the vehicle cannot hold its position, and the
+        FSM's safe landing descends without the hold."""
 
 
 def health_step(
@@ -87,6 +97,7 @@ def health_step(
             if state.actuator_ticks[j] >= persistent:
                 if j == COL:
                     state.stuck_col = got
+                state.cannot_hold = j in CYCLIC
                 return (f"servo d_{Sticks._fields[j]} {error:.2f} from its command for "
                         f"{limits.persistence_s:g} s")
     return ""

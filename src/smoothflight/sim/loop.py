@@ -395,7 +395,7 @@ def fly(
             safe_landing_t = k * ts
         report = _new(VehicleReport, (
             m_a, xc[st.X], xc[st.Y], xc[st.Z] + offset, ap.v_n, ap.v_e, ap.v_d, xc[st.PSI],
-            xc[st.OMEGA] / omega_nom, contact == 1, height_agl, safe_landing,
+            xc[st.OMEGA] / omega_nom, contact == 1, height_agl, safe_landing, health_state.cannot_hold,
         ))
         if pacing_samples is not None:
             c2 = time.thread_time_ns()
