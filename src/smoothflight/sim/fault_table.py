@@ -140,13 +140,15 @@ def fault_start_s(plan: Plan) -> float:
 
 
 def touchdown_speeds_mps(log: FlightLog) -> tuple[float, float]:
-    """(sink rate, ground speed) on the last airborne tick before the final touchdown; zeros if the
-    flight does not end on the ground."""
+    """(sink rate, ground speed) on the last airborne tick before the last touchdown; zeros if the
+    flight never touches down after being airborne. (Found from the last airborne → contact
+    change, not from the last airborne tick: a skid lifting off again in the run's final tick
+    must not hide the touchdown before it.)"""
     contact = log["contact"]
-    airborne = np.flatnonzero(contact == 0)
-    if not len(airborne) or airborne[-1] == len(contact) - 1:
+    touchdowns = np.flatnonzero((contact[:-1] == 0) & (contact[1:] == 1))
+    if not len(touchdowns):
         return 0.0, 0.0
-    k = int(airborne[-1])
+    k = int(touchdowns[-1])
     columns = ("u", "v", "w", "phi", "theta", "psi")
     north, east, down = ned_velocity(*(log[name][k : k + 1] for name in columns))
     return float(down[0]), float(math.hypot(north[0], east[0]))
