@@ -8,6 +8,7 @@ import math
 import pytest
 
 from smoothflight.control.autopilot import (
+    LOOPS,
     OMEGA,
     PHI,
     PSI,
@@ -143,3 +144,69 @@ def test_ground_modes_hold_the_ground_sticks_and_takeoff_starts_from_them(config
         assert out[:4] == tuple(config.ground)[:4]
     first = step(config, ap, state, x_fsm=(0.0, 0.0, -0.2), m0=TAKEOFF)
     assert first[:4] == pytest.approx(tuple(config.ground)[:4], abs=1e-9)
+
+
+# --- the collective stuck: the climb loop on rotor speed (FLY_ON_ROTOR_SPEED) ----------------------
+
+
+def test_while_the_collective_flies_the_rotor_speed_command_stays_nominal(config):
+    ap = AutopilotState(config, HOVER)
+    for _ in range(20):
+        out = step(config, ap, vehicle(config, z=-9.0))  # 1 m low: the climb loop raises δ_col
+        assert ap.omega_c == config.trim.omega_radps
+    assert out.col > config.trim.sticks.col
+
+
+def test_a_stuck_collective_switches_to_rotor_speed_without_a_step(config):
+    # Two autopilots with the same history of a vehicle 1 m low; one learns the collective is stuck.
+    below = vehicle(config, z=-9.0)
+    flying, stuck = AutopilotState(config, HOVER), AutopilotState(config, HOVER)
+    for _ in range(20):
+        step(config, flying, below)
+        last = step(config, stuck, below)
+    col_stuck = 0.55
+    a = step(config, flying, below)
+    b = step(config, stuck, below, stuck_col=col_stuck)
+    assert b.col == col_stuck and (b.lon, b.lat) == (a.lon, a.lat)
+    # Ω_c continues from the command in force, so the throttle is the one of the flying autopilot.
+    assert stuck.omega_c == pytest.approx(config.trim.omega_radps, abs=1e-12)
+    assert b.t == pytest.approx(a.t, abs=1e-12)
+    # The pedal's collective feed-forward moves to the stuck collective and the yaw integral takes
+    # the difference: the pedal continues from the last tick, as if the collective had not moved.
+    ped_per_col = config.trim.ped_per_col
+    assert b.ped == pytest.approx(a.ped - ped_per_col * (a.col - last.col), abs=1e-12)
+
+
+def test_on_rotor_speed_the_climb_error_integrates_into_omega_c(config):
+    # At rest 1 m below the reference: climb command Kp_alt · 1 m = 1 m/s (hover set), climb 0.
+    # The first tick repeats Ω_nom; then Ω_c grows by Kp h / Ti · e per tick (P is absorbed).
+    gains = config.rotor_speed.gains
+    e = config.table.sets["hover"][LOOPS.index("alt")].kp * 1.0
+    for z, sign in ((-9.0, 1.0), (-11.0, -1.0)):
+        ap = AutopilotState(config, HOVER)
+        step(config, ap, vehicle(config, z=z))
+        omegas = []
+        for _ in range(10):
+            step(config, ap, vehicle(config, z=z), stuck_col=config.trim.sticks.col)
+            omegas.append(ap.omega_c)
+        per_tick = gains.kp * config.h_s / gains.ti_s * e
+        expected = [config.trim.omega_radps + sign * n * per_tick for n in range(10)]
+        assert omegas == pytest.approx(expected, abs=1e-9)
+
+
+@pytest.mark.parametrize("dv", [0.01, 0.1])
+def test_on_rotor_speed_the_reference_climb_is_fed_forward_through_the_heave_model(config, dv):
+    # At the reference, at rest, on rotor speed; then the reference starts down by dv in one tick:
+    # Ω_c = Ω_nom − dv (Kp + (−Z_w/K_Ω)) − (1/K_Ω) min(dv/h, a_max): the PI's P on the climb
+    # error −dv, the steady ΔΩ of that sink, and the acceleration clipped to the FSM's largest.
+    rotor = config.rotor_speed
+    ap = AutopilotState(config, HOVER)
+    at_reference = vehicle(config)
+    step(config, ap, at_reference)
+    step(config, ap, at_reference, stuck_col=config.trim.sticks.col)
+    assert ap.omega_c == pytest.approx(config.trim.omega_radps, abs=1e-12)
+    step(config, ap, at_reference, v_fsm=(0.0, 0.0, dv), stuck_col=config.trim.sticks.col)
+    accel = min(dv / config.h_s, rotor.climb_accel_ff_max_mps2)
+    expected = (config.trim.omega_radps - dv * (rotor.gains.kp + rotor.per_climb_radps_per_mps)
+                - accel * rotor.per_climb_accel_radps_per_mps2)
+    assert ap.omega_c == pytest.approx(expected, abs=1e-9)

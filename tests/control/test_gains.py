@@ -70,3 +70,40 @@ def test_unreadable_and_invalid_yaml(tmp_path):
     bad.write_text("sets: [unclosed")
     with pytest.raises(ControlError, match="not valid YAML"):
         load_config(bad)
+
+
+@pytest.fixture(scope="module")
+def rotor_speed():
+    from importlib import resources
+
+    return yaml.safe_load(resources.files("smoothflight").joinpath("data", "rotor_speed.yaml").read_text())
+
+
+def test_the_rotor_speed_loop_loads_with_omega_nom_inside_its_range(rotor_speed):
+    config = load_config()
+    loop = config.rotor_speed
+    assert loop.gains.kp == rotor_speed["gains"]["kp"] and loop.gains.ti_s == rotor_speed["gains"]["ti_s"]
+    assert loop.limits.u_min < config.trim.omega_radps < loop.limits.u_max
+
+
+@pytest.mark.parametrize(
+    ("edit", "item", "rule"),
+    [
+        (lambda d: d["limits"].update(u_min=170.0), "limits", "must hold the trim Ω_c 167"),
+        (lambda d: d["limits"].update(tt_s=0.001), "limits", "Tt must be ≥ the sample time"),
+        (lambda d: d["gains"].update(ti_s=0.0), "gains", "Ti must be > 0"),
+        (lambda d: d.update(per_climb_radps_per_mps=float("nan")), "per_climb_radps_per_mps", "finite"),
+        (lambda d: d.pop("climb_accel_ff_max_mps2"), None, "missing climb_accel_ff_max_mps2"),
+    ],
+)
+def test_a_bad_rotor_speed_file_names_the_item_and_rule(tmp_path, rotor_speed, edit, item, rule):
+    data = copy.deepcopy(rotor_speed)
+    edit(data)
+    path = tmp_path / "rotor_speed.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ControlError) as info:
+        load_config(rotor_speed_path=path)
+    message = str(info.value)
+    assert message.startswith(str(path)) and rule in message and "\n" not in message
+    if item:
+        assert f": {item}: " in message

@@ -47,9 +47,9 @@ class FsmConfig:
     safe_descent_speed_mps: float = 1.0
     """A safe landing's sink rate until it slows to ``descent_speed_mps`` for the last metre."""
     descent_lead_m: float = 0.1
-    """Descent's reference stays at most this far below the vehicle (4 × the fault-free tracking lag
-    of 2.5 cm, 0.042 m at most on the EKF's estimate): a vehicle held up by an updraft is asked to
-    sink at the descent speed, not at a rate that grows with the time it is held (docs/faults.md)."""
+    """Descent's reference stays at most this far below the vehicle (fault-free it leads by less
+    than 0.03 m, 0.042 m on the EKF's estimate): a vehicle held up by an updraft is asked to sink at
+    the descent speed, not at a rate that grows with the time it is held (docs/faults.md)."""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "render", RenderMode(self.render))

@@ -11,8 +11,8 @@ got — and trips on the first of:
   it above 0.977);
 - a servo more than ``max_actuator_error`` from its command (clipped to [−1, 1]) for ``persistence_s``
   (0.02, 1 % of the travel: a servo following its command is exact here, and no saturation case
-  of the fault table leaves one off by anything; 0.05 found a cyclic stuck near trim up to 13 s
-  late, 0.02 about 2 s sooner).
+  of the fault table leaves one off by anything; with 0.05 a cyclic stuck near trim tripped
+  4.9–13.8 s after the fault, 0.02 trips 1.1–2.8 s sooner).
 
 It is armed in Takeoff, Hover and WP_follow, the states a safe landing acts on; once tripped the
 loop keeps sending the reason (``VehicleReport.safe_landing``), and what the trip means for the
