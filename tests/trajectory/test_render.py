@@ -11,6 +11,7 @@ from smoothflight.trajectory import segment as seg
 from smoothflight.trajectory.build import build_plan
 from smoothflight.trajectory.plan import EndTangents, PlanOptions
 from smoothflight.trajectory.render import (
+    RENDER_BLOCK,
     RenderMode,
     paper_departure,
     plan_arrays,
@@ -131,6 +132,17 @@ def test_distances_are_clipped_to_the_plan():
     np.testing.assert_allclose(samples.position_ned_m[:2], [start, start], atol=1e-12)
     np.testing.assert_allclose(samples.position_ned_m[2:], [end, end], atol=1e-9)
     assert samples.u[0] == 0.0 and samples.u[-1] == 1.0
+
+
+def test_rendering_in_blocks_changes_nothing():
+    """sample_distances works RENDER_BLOCK samples at a time: any other split gives the same bits."""
+    plan = build_plan(example("complex"))
+    distance = np.linspace(0.0, plan.total_length_m, 2 * RENDER_BLOCK + 123)
+    whole = sample_distances(plan, distance)
+    parts = [sample_distances(plan, part) for part in np.split(distance, [7, RENDER_BLOCK + 5000])]
+    for field in ("segment", "u", "position_ned_m", "speed_mps"):
+        joined = np.concatenate([getattr(part, field) for part in parts])
+        assert np.array_equal(getattr(whole, field), joined), field
 
 
 def test_sample_plan_passes_through_every_waypoint_at_the_spacing():
