@@ -42,8 +42,8 @@ from smoothflight.sim.faults import (
 )
 from smoothflight.sim.loop import EndReason, Envelope, SimSettings, fly, time_limit_s
 from smoothflight.sim.metrics import flight_metrics
+from smoothflight.sim.touchdown import MAX_SINK_MPS, touchdown_speeds_mps
 from smoothflight.trajectory.build import build_plan
-from tests.sim.synthetic import synthetic_log
 
 TS = 0.02
 HOP = {
@@ -164,18 +164,6 @@ def test_a_bad_fault_is_refused_naming_the_fault_and_item(make, words):
         make()
 
 
-def test_touchdown_speeds_are_those_before_the_last_touchdown_even_if_the_skids_lift_off_after():
-    # Level attitude, heading north: NED velocity = body velocity. The touchdown is tick 2 → 3;
-    # the run's last tick (4) is airborne again (a bounce), which must not hide the touchdown.
-    rows = [
-        {"w": 0.3, "u": 0.1}, {"w": 0.6, "u": 0.4, "v": 0.3}, {"w": 0.8, "u": 1.2, "v": 0.5},
-        {"contact": 1.0}, {"w": -0.1},
-    ]
-    sink, across = ft.touchdown_speeds_mps(synthetic_log(rows))
-    assert sink == pytest.approx(0.8) and across == pytest.approx(1.3)
-    assert ft.touchdown_speeds_mps(synthetic_log(rows[:3])) == (0.0, 0.0)  # never touched down
-
-
 # --- flights ---------------------------------------------------------------------------------------
 
 
@@ -220,7 +208,7 @@ def test_power_loss_below_hover_power_ends_in_the_safe_landing_the_monitor_comma
     assert flight.end is EndReason.END and not flight.completed
     result, detail = ft.outcome(flight)
     assert result is ft.Outcome.SAFE, detail
-    assert ft.touchdown_speeds_mps(log)[0] <= ft.MAX_SINK_MPS
+    assert touchdown_speeds_mps(log)[0] <= MAX_SINK_MPS
 
 
 def test_a_stuck_lateral_servo_is_logged_as_held_and_lands_at_once_without_the_hold():
@@ -246,7 +234,7 @@ def test_a_stuck_collective_lands_softly_on_rotor_speed():
     assert flight.states[-4:] == ("Hover", "Hover", "Descent", "End")
     result, detail = ft.outcome(flight)
     assert result is ft.Outcome.SAFE, detail
-    sink, across = ft.touchdown_speeds_mps(log)
+    sink, across = touchdown_speeds_mps(log)
     assert sink <= 0.5 and across <= 0.5  # the descent's 0.3 m/s, not a fall
     # The height is flown on the rotor: slower than nominal to sink at 1 m/s (thrust ∝ Ω²),
     # back up for the 0.3 m/s of the last metre.

@@ -47,17 +47,14 @@ from smoothflight.sim.faults import (
 )
 from smoothflight.sim.log import FlightLog
 from smoothflight.sim.loop import EndReason, Flight, SimSettings, fly
-from smoothflight.sim.metrics import flight_metrics, ned_velocity
+from smoothflight.sim.metrics import flight_metrics
+from smoothflight.sim.touchdown import touchdown_speeds_mps
 from smoothflight.trajectory.build import build_plan
 from smoothflight.trajectory.plan import Plan
 
 POSITION_BOUND_M = 0.5
 """A completed flight's position error bound unless a case states its own (fault-free examples fly
 0.02–0.2 m under sr)."""
-MAX_SINK_MPS = 1.0
-"""The fastest touchdown sink rate that counts as a landing (skid gear; Descent sinks at 0.3 m/s)."""
-MAX_GROUND_SPEED_MPS = 2.0
-"""The fastest horizontal speed at touchdown that counts as a landing (a short run-on on the skids)."""
 START_FRACTION = 0.4
 GROUND_PHASE_S = 4.0
 """Ground (2 s) and the rotor run-up (about 1.2 s), rounded up: the fault starts in the air."""
@@ -139,30 +136,13 @@ def fault_start_s(plan: Plan) -> float:
     return GROUND_PHASE_S + START_FRACTION * plan.total_time_s
 
 
-def touchdown_speeds_mps(log: FlightLog) -> tuple[float, float]:
-    """(sink rate, ground speed) on the last airborne tick before the last touchdown; zeros if the
-    flight never touches down after being airborne. (Found from the last airborne → contact
-    change, not from the last airborne tick: a skid lifting off again in the run's final tick
-    must not hide the touchdown before it.)"""
-    contact = log["contact"]
-    touchdowns = np.flatnonzero((contact[:-1] == 0) & (contact[1:] == 1))
-    if not len(touchdowns):
-        return 0.0, 0.0
-    k = int(touchdowns[-1])
-    columns = ("u", "v", "w", "phi", "theta", "psi")
-    north, east, down = ned_velocity(*(log[name][k : k + 1] for name in columns))
-    return float(down[0]), float(math.hypot(north[0], east[0]))
-
-
 def outcome(flight: Flight, bound_m: float = POSITION_BOUND_M) -> tuple[Outcome, str]:
     """How the run ended (module docstring) and a one-line reason."""
-    sink, ground = touchdown_speeds_mps(flight.log)
+    sink, ground = touchdown_speeds_mps(flight.log) or (0.0, 0.0)
     touchdown = f"touchdown {sink:.2f} m/s down, {ground:.2f} m/s across"
-    hard = sink > MAX_SINK_MPS or ground > MAX_GROUND_SPEED_MPS
+    hard = bool(flight.hard_touchdown)
     if flight.completed:
         error = flight_metrics(flight.log).position_error_m
-        if hard:
-            return Outcome.LOST, f"completed, but hard {touchdown}"
         if not error <= bound_m:
             return Outcome.LOST, f"completed, but position error {error:.2f} m > {bound_m:g} m"
         return Outcome.COMPLETED, f"position error {error:.3f} m"

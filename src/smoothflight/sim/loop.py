@@ -53,6 +53,7 @@ from smoothflight.sim.estimator import EstimatorSettings, start_estimator
 from smoothflight.sim.health import HealthLimits, HealthState, health_step
 from smoothflight.sim.log import WIND_START, FlightLog, empty_table
 from smoothflight.sim.metrics import REFERENCE_OFFSET_KEY
+from smoothflight.sim.touchdown import hard_touchdown, touchdown_speeds_mps
 from smoothflight.trajectory.plan import Plan
 
 END_MODE = int(Mode.END)
@@ -166,9 +167,18 @@ class Flight:
 
     @property
     def completed(self) -> bool:
-        """The mission ended as planned: End reached along the plan, not after a pilot's abort."""
+        """The mission ended as planned: End reached along the plan, not after a pilot's abort, and
+        (if it touched down) on a soft touchdown."""
         ended = self.end is EndReason.END and bool(self.events) and not self.safe_landing
-        return ended and self.events[-1].source is not Mode.PILOT_ASSIST
+        return ended and self.events[-1].source is not Mode.PILOT_ASSIST and not self.hard_touchdown
+
+    @property
+    def hard_touchdown(self) -> str:
+        """Why the last touchdown was no landing (``sim.touchdown``); "" for a soft one or none."""
+        touchdown = self.log.meta.get("touchdown")
+        if touchdown is None:
+            return ""
+        return hard_touchdown((touchdown["sink_mps"], touchdown["ground_speed_mps"]))
 
     @property
     def safe_landing(self) -> str:
@@ -429,6 +439,12 @@ def fly(
     if estimator is not None:
         meta.update(estimator.meta())
         estimate = estimator.table[:n]
+    speeds = touchdown_speeds_mps(FlightLog(table, meta))
+    if speeds is not None:
+        meta["touchdown"] = {"sink_mps": speeds[0], "ground_speed_mps": speeds[1]}
+        reason = hard_touchdown(speeds)
+        if reason and end is EndReason.END:
+            detail = f"{detail}, after a {reason}"
     flight = Flight(FlightLog(table, meta, estimate), fsm.events, end, detail, pacing)
     flight.log.meta.update(completed=flight.completed, states=list(flight.states))
     return flight
