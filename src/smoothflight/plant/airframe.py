@@ -17,15 +17,15 @@ def wake_factor(u_a, w_a, v_imr, g_i, g_f, k_full):
 
     The wake is skewed back by u_a/(V_imr − w_a); the tail starts to enter it at the slope g_i
     and is fully in it at g_f (slopes from the rotor-to-tail geometry, see ``params.to_array``).
+    The slopes are compared as u_a against g·(V_imr − w_a): no division on the way to the tail
+    rotor outside the transition.
     """
-    if v_imr <= w_a:
+    wake_speed = v_imr - w_a
+    if wake_speed <= 0.0 or u_a <= g_i * wake_speed:
         return 0.0
-    slope = u_a / (v_imr - w_a)
-    if slope <= g_i:
-        return 0.0
-    if slope >= g_f:
+    if u_a >= g_f * wake_speed:
         return k_full
-    return k_full * (slope - g_i) / (g_f - g_i)
+    return k_full * (u_a - g_i * wake_speed) / ((g_f - g_i) * wake_speed)
 
 
 @jit

@@ -9,6 +9,10 @@ division). Results stay bit-identical from run to run on one machine.
 allocate one (the derivative and the RK4 sub-step): with the runtime, every call counts a
 reference up and down for each array argument, two atomic operations per array, which cost the
 derivative more than its trigonometry. Without it numba refuses to compile an allocation there.
+
+``inlined`` compiles a function into each caller's body (numba-level inlining): for the inflow
+iteration and the tail rotor, which LLVM leaves as calls (too large); inside the derivative they
+then need no argument passing and no spilling of the live registers around the call.
 """
 
 from __future__ import annotations
@@ -19,3 +23,4 @@ _SETTINGS = {"cache": True, "error_model": "numpy", "fastmath": {"arcp", "contra
 
 jit = njit(**_SETTINGS)
 kernel = njit(**_SETTINGS, _nrt=False)
+inlined = njit(**_SETTINGS, inline="always")

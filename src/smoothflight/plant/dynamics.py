@@ -29,8 +29,8 @@ from smoothflight.plant import state as st
 from smoothflight.plant.airframe import fin_force, fuselage_forces, stabilizer_force, wake_factor
 from smoothflight.plant.compiled import jit, kernel
 from smoothflight.plant.engine import direct_throttle, engine_torque, governor, rotor_speed_derivative
-from smoothflight.plant.rotor import flapping_derivatives, inflow, torque_coefficient
-from smoothflight.plant.tail import tail_rotor
+from smoothflight.plant.rotor import flapping_derivatives, inflow_mu_sq, torque_coefficient_mu_sq
+from smoothflight.plant.tail import tail_rotor, tail_rotor_derivatives
 
 AIRFRAME_HELD = (st.U, st.V, st.W, st.P, st.Q, st.R, st.PHI, st.THETA, st.PSI, st.X, st.Y, st.Z)
 """States frozen while the skids are on the ground."""
@@ -52,6 +52,7 @@ def derivatives(x, controls, wind_ned, params, on_ground, xdot, aux):
 
     ``on_ground``: the skids' reaction holds the airframe (its rows of ẋ are zero, and the
     rotor feels no yaw-acceleration reaction); only rotor, flapping, governor and fuel evolve.
+    ``aux`` may be None: numba then compiles a version that computes ẋ alone (the integrator's).
     Both inflow iterations start cold (``derivatives_warm`` with NaN starts).
     """
     derivatives_warm(x, controls, wind_ned, params, on_ground, math.nan, math.nan, xdot, aux)
@@ -65,6 +66,8 @@ def derivatives_warm(x, controls, wind_ned, params, on_ground, lambda0_start, la
     The starts change only how the Newton loops begin, not the root they end on (``rotor.inflow``
     keeps the cold start where the root may not be unique): ẋ agrees with the cold-started one
     to the inflow tolerance, and is a function of all the arguments, so runs stay reproducible.
+    With ``aux`` None the by-products, among them the tail rotor's ∂Y/∂v and ∂Y/∂δ_r, are
+    skipped.
     """
     sphi, cphi = math.sin(x[st.PHI]), math.cos(x[st.PHI])
     sth, cth = math.sin(x[st.THETA]), math.cos(x[st.THETA])
@@ -86,12 +89,10 @@ def derivatives_warm(x, controls, wind_ned, params, on_ground, lambda0_start, la
 
     # Mass and inertia vary linearly with the fuel on board (paper §3).
     fuel = x[st.FUEL] if x[st.FUEL] > 0.0 else 0.0
-    capacity = params[prm.FUEL_CAPACITY]
-    full = fuel / capacity if capacity > 0.0 else 0.0
     mass = params[prm.M_EMPTY] + fuel
-    ixx = params[prm.IXX_EMPTY] + (params[prm.IXX_FULL] - params[prm.IXX_EMPTY]) * full
-    iyy = params[prm.IYY_EMPTY] + (params[prm.IYY_FULL] - params[prm.IYY_EMPTY]) * full
-    izz = params[prm.IZZ_EMPTY] + (params[prm.IZZ_FULL] - params[prm.IZZ_EMPTY]) * full
+    ixx = params[prm.IXX_EMPTY] + params[prm.IXX_PER_FUEL] * fuel
+    iyy = params[prm.IYY_EMPTY] + params[prm.IYY_PER_FUEL] * fuel
+    izz = params[prm.IZZ_EMPTY] + params[prm.IZZ_PER_FUEL] * fuel
 
     # δ → blade angles (S1 §15.5, Eq. 15.51): θ0 = 0.183 δ_col, δ_lon = 0.096 δ_lon,
     # δ_lat = 0.096 δ_lat, δ_r = 0.1 + 0.38 δ_ped. +δ_col climbs, +δ_lon tilts the disc back
@@ -112,18 +113,22 @@ def derivatives_warm(x, controls, wind_ned, params, on_ground, lambda0_start, la
     q_mr = 0.0
     if rotor_on:
         tip_speed = omega * params[prm.R_MR]
-        mu = math.sqrt(u_a * u_a + v_a * v_a) / tip_speed
-        mu_z = w_a / tip_speed
-        a_sigma = params[prm.A_MR] * params[prm.SIGMA_MR]
-        lambda0, ct = inflow(
-            theta0, mu, mu_z, a_sigma, params[prm.CTMAX_MR], params[prm.ETA_W], params[prm.F_J],
-            params[prm.LAMBDA_SQ_FLOOR], params[prm.INFLOW_TOL], params[prm.INFLOW_MAX_ITER],
-            lambda0_start,
+        tip_speed_sq = tip_speed * tip_speed
+        per_tip_speed = 1.0 / tip_speed
+        # μ² directly: the rotor needs only μ², so no square root precedes its iteration.
+        mu_sq = (u_a * u_a + v_a * v_a) * (per_tip_speed * per_tip_speed)
+        mu_z = w_a * per_tip_speed
+        a_sigma = params[prm.A_SIGMA_MR]
+        lambda0, ct = inflow_mu_sq(
+            theta0, mu_sq, mu_z, a_sigma, params[prm.CTMAX_MR], params[prm.INFLOW_BOUND_MR],
+            params[prm.ETA_W], params[prm.F_J], params[prm.LAMBDA_SQ_FLOOR], params[prm.INFLOW_TOL],
+            params[prm.INFLOW_MAX_ITER], lambda0_start,
         )
-        force_scale = rho * tip_speed * tip_speed * params[prm.DISC_MR]
+        force_scale = rho * tip_speed_sq * params[prm.DISC_MR]
         thrust = ct * force_scale
-        cq = torque_coefficient(ct, lambda0, mu, mu_z, params[prm.CD0_MR] * params[prm.SIGMA_MR])
+        cq = torque_coefficient_mu_sq(ct, lambda0, mu_sq, mu_z, params[prm.CD0_SIGMA_MR])
         q_mr = cq * force_scale * params[prm.R_MR]
+        v_imr = lambda0 * tip_speed
         tau_e = 16.0 / (params[prm.GAMMA_FB] * omega)
         speed_sq = (omega / params[prm.OMEGA_NOM]) ** 2
         a1_dot, b1_dot = flapping_derivatives(
@@ -137,21 +142,21 @@ def derivatives_warm(x, controls, wind_ned, params, on_ground, lambda0_start, la
     else:
         tau_e = 16.0 / (params[prm.GAMMA_FB] * params[prm.OMEGA_AERO_MIN])
         a1_dot, b1_dot = -a1 / tau_e, -b1 / tau_e
-        x_mr = y_mr = z_mr = l_mr = m_mr = 0.0
-    v_imr = lambda0 * omega * params[prm.R_MR]
+        x_mr = y_mr = z_mr = l_mr = m_mr = v_imr = 0.0
 
     k_lambda = wake_factor(u_a, w_a, v_imr, params[prm.G_I], params[prm.G_F], params[prm.K_LAMBDA_FULL])
     l_tr, h_tr = params[prm.L_TR], params[prm.H_TR]
     w_tr = w_a + l_tr * q - k_lambda * v_imr
     v_tr = v_a - l_tr * r + h_tr * p
-    y_tr = v_itr = q_tr = dy_dv = dy_ddr = 0.0
+    y_tr = v_itr = q_tr = ct_tr = 0.0
+    omega_tr = omega * params[prm.N_TR]
     if rotor_on:
-        y_tr, v_itr, q_tr, dy_dv, dy_ddr, lambda0_tr = tail_rotor(
-            u_a, w_tr, v_tr, omega * params[prm.N_TR], delta_r, params[prm.R_TR], params[prm.DISC_TR],
-            params[prm.A_TR] * params[prm.SIGMA_TR], params[prm.CD0_TR] * params[prm.SIGMA_TR],
-            params[prm.CTMAX_TR],
-            params[prm.F_T], params[prm.ETA_W], params[prm.F_J], params[prm.LAMBDA_SQ_FLOOR],
-            params[prm.INFLOW_TOL], params[prm.INFLOW_MAX_ITER], rho, lambda0_tr_start,
+        y_tr, v_itr, q_tr, lambda0_tr, ct_tr = tail_rotor(
+            u_a, w_tr, v_tr, omega_tr, delta_r, params[prm.R_TR], params[prm.DISC_TR],
+            params[prm.A_SIGMA_TR], params[prm.CD0_SIGMA_TR], params[prm.CTMAX_TR],
+            params[prm.INFLOW_BOUND_TR], params[prm.F_T], params[prm.ETA_W], params[prm.F_J],
+            params[prm.LAMBDA_SQ_FLOOR], params[prm.INFLOW_TOL], params[prm.INFLOW_MAX_ITER], rho,
+            lambda0_tr_start,
         )
     v_vf = v_a - params[prm.EPS_VF] * v_itr - l_tr * r
     y_vf = fin_force(u_a, v_vf, w_tr, rho, params[prm.S_VF], params[prm.CLA_VF])
@@ -171,16 +176,19 @@ def derivatives_warm(x, controls, wind_ned, params, on_ground, lambda0_start, la
 
     g = params[prm.GRAVITY]
     m_ht = z_ht * params[prm.L_HT]
-    xdot[st.U] = v * r - w * q - g * sth + (x_mr + x_fus) / mass
-    xdot[st.V] = w * p - u * r + g * sphi * cth + (y_mr + y_fus + y_tr + y_vf) / mass
-    xdot[st.W] = u * q - v * p + g * cphi * cth + (z_mr + z_fus + z_ht) / mass
-    xdot[st.P] = q * r * (iyy - izz) / ixx + (l_mr + (y_vf + y_tr) * h_tr) / ixx
-    xdot[st.Q] = p * r * (izz - ixx) / iyy + (m_mr + m_ht) / iyy
-    r_dot = p * q * (ixx - iyy) / izz + (-q_e - (y_vf + y_tr) * l_tr) / izz
+    y_tail = y_vf + y_tr
+    # Gravity in body axes: g times NED down, the rotation's third column (−sθ, sφcθ, cφcθ).
+    xdot[st.U] = v * r - w * q + g * r13 + (x_mr + x_fus) / mass
+    xdot[st.V] = w * p - u * r + g * r23 + (y_mr + y_fus + y_tail) / mass
+    xdot[st.W] = u * q - v * p + g * r33 + (z_mr + z_fus + z_ht) / mass
+    xdot[st.P] = (q * r * (iyy - izz) + l_mr + y_tail * h_tr) / ixx
+    xdot[st.Q] = (p * r * (izz - ixx) + m_mr + m_ht) / iyy
+    r_dot = (p * q * (ixx - iyy) - q_e - y_tail * l_tr) / izz
     xdot[st.R] = r_dot
-    xdot[st.PHI] = p + (q * sphi + r * cphi) * sth / cth
+    psi_dot = (q * sphi + r * cphi) / cth
+    xdot[st.PHI] = p + psi_dot * sth
     xdot[st.THETA] = q * cphi - r * sphi
-    xdot[st.PSI] = (q * sphi + r * cphi) / cth
+    xdot[st.PSI] = psi_dot
     xdot[st.A1] = a1_dot
     xdot[st.B1] = b1_dot
     # Ground velocity in NED: transpose of the body-from-NED rotation.
@@ -199,6 +207,15 @@ def derivatives_warm(x, controls, wind_ned, params, on_ground, lambda0_start, la
     burning = params[prm.FUEL_BURN] > 0.5 and x[st.FUEL] > 0.0
     xdot[st.FUEL] = -params[prm.FUEL_RATE] * power_e if burning else 0.0
 
+    if aux is None:
+        return lambda0, lambda0_tr
+    dy_dv = dy_ddr = 0.0
+    if rotor_on:
+        dy_dv, dy_ddr = tail_rotor_derivatives(
+            u_a, w_tr, v_tr, omega_tr, lambda0_tr, ct_tr, params[prm.R_TR], params[prm.DISC_TR],
+            params[prm.A_SIGMA_TR], params[prm.CTMAX_TR], params[prm.F_T],
+            params[prm.ETA_W], rho,
+        )
     aux[out.THRUST_N] = thrust
     aux[out.TORQUE_MR_NM] = q_mr
     aux[out.POWER_MR_W] = q_mr * omega

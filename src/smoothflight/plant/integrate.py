@@ -12,9 +12,10 @@ no bouncing and no stiff spring to limit the step. Contact is read from the stat
 ``step`` returns contact flags: bit ``ON_GROUND`` (on the ground at the end), ``TOUCHDOWN`` and
 ``LIFTOFF`` (the event happened during this call).
 
-Each derivative evaluation starts both inflow iterations from the previous evaluation's solution
-(``dynamics.derivatives_warm``); the first of each ``step`` or ``simulate`` call starts cold. The
-chain of starts lives inside one call, so a call's result depends on its arguments alone.
+Each derivative evaluation starts both inflow iterations from earlier solutions of the same
+call (``dynamics.derivatives_warm``, ``rk4_substep``); the first of each ``step`` or ``simulate``
+call starts cold. The chain of starts lives inside one call, so a call's result depends on its
+arguments alone. The integrator asks for ẋ only (``aux`` None).
 """
 
 from __future__ import annotations
@@ -23,7 +24,6 @@ import math
 
 import numpy as np
 
-from smoothflight.plant import outputs as out
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
 from smoothflight.plant.compiled import jit, kernel
@@ -54,22 +54,30 @@ def check_step(dt: float, substeps: int) -> float:
     return h
 
 @kernel
-def rk4_substep(x, controls, wind_ned, h, params, held, lam, lam_tr, k1, k2, k3, k4, tmp, aux):
+def rk4_substep(x, controls, wind_ned, h, params, held, lam, lam_tr, stages):
     """One classical RK4 step of length h in place on ``x``; ``held`` freezes the airframe.
 
-    (lam, lam_tr) start the inflow iterations; returns the last stage's solutions.
+    ``stages`` is the 5 × N scratch of ``_scratch``: the slopes k1…k4 and the stage state. The
+    loops run over the constant ``st.N_STATE``, unrolled to scalar code: vector loads of a slope
+    just written element by element by the derivative would wait for the stores to retire.
+    (lam, lam_tr) start the inflow iterations of stage 1; stages 2 and 3 start from the stage
+    before, stage 4 (t + h) from the line through stages 1 (t) and 3 (t + h/2). Returns the last
+    stage's solutions.
     """
-    n = x.shape[0]
-    lam, lam_tr = derivatives_warm(x, controls, wind_ned, params, held, lam, lam_tr, k1, aux)
+    n = st.N_STATE
+    k1, k2, k3, k4, tmp = stages[0], stages[1], stages[2], stages[3], stages[4]
+    lam1, lam1_tr = derivatives_warm(x, controls, wind_ned, params, held, lam, lam_tr, k1, None)
     for i in range(n):
         tmp[i] = x[i] + 0.5 * h * k1[i]
-    lam, lam_tr = derivatives_warm(tmp, controls, wind_ned, params, held, lam, lam_tr, k2, aux)
+    lam, lam_tr = derivatives_warm(tmp, controls, wind_ned, params, held, lam1, lam1_tr, k2, None)
     for i in range(n):
         tmp[i] = x[i] + 0.5 * h * k2[i]
-    lam, lam_tr = derivatives_warm(tmp, controls, wind_ned, params, held, lam, lam_tr, k3, aux)
+    lam, lam_tr = derivatives_warm(tmp, controls, wind_ned, params, held, lam, lam_tr, k3, None)
     for i in range(n):
         tmp[i] = x[i] + h * k3[i]
-    lam, lam_tr = derivatives_warm(tmp, controls, wind_ned, params, held, lam, lam_tr, k4, aux)
+    lam, lam_tr = derivatives_warm(
+        tmp, controls, wind_ned, params, held, 2.0 * lam - lam1, 2.0 * lam_tr - lam1_tr, k4, None
+    )
     for i in range(n):
         x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
     return lam, lam_tr
@@ -84,20 +92,20 @@ def _settle(x, z_rest):
 
 
 @kernel
-def _advance(x, controls, wind_ned, h, params, lam, lam_tr, k1, k2, k3, k4, tmp, aux):
+def _advance(x, controls, wind_ned, h, params, lam, lam_tr, stages):
     """One sub-step with the ground constraint; returns its event bits and the inflow solutions."""
     z_rest = -params[prm.CG_HEIGHT]
     events = 0
     if x[st.Z] >= z_rest:
-        lam, lam_tr = derivatives_warm(x, controls, wind_ned, params, False, lam, lam_tr, k1, aux)
+        lam, lam_tr = derivatives_warm(x, controls, wind_ned, params, False, lam, lam_tr, stages[0], None)
         # Level and at rest, body z is world down: ẇ < 0 means the rotor lifts more than weight.
-        if k1[st.W] >= 0.0:
+        if stages[0, st.W] >= 0.0:
             lam, lam_tr = rk4_substep(
-                x, controls, wind_ned, h, params, True, lam, lam_tr, k1, k2, k3, k4, tmp, aux
+                x, controls, wind_ned, h, params, True, lam, lam_tr, stages
             )
             return events, lam, lam_tr
         events |= LIFTOFF
-    lam, lam_tr = rk4_substep(x, controls, wind_ned, h, params, False, lam, lam_tr, k1, k2, k3, k4, tmp, aux)
+    lam, lam_tr = rk4_substep(x, controls, wind_ned, h, params, False, lam, lam_tr, stages)
     if x[st.Z] >= z_rest:
         _settle(x, z_rest)
         events |= TOUCHDOWN
@@ -106,10 +114,8 @@ def _advance(x, controls, wind_ned, h, params, lam, lam_tr, k1, k2, k3, k4, tmp,
 
 @jit
 def _scratch(n):
-    """RK4 stage and by-product buffers carved from one allocation (one per ``step`` call)."""
-    buffer = np.empty(5 * n + out.N_OUTPUTS)
-    return (buffer[:n], buffer[n:2 * n], buffer[2 * n:3 * n], buffer[3 * n:4 * n], buffer[4 * n:5 * n],
-            buffer[5 * n:])
+    """The RK4 stages k1…k4 and the stage state, one 5 × n allocation per ``step`` call."""
+    return np.empty((5, n))
 
 
 @jit
@@ -119,12 +125,12 @@ def step(state, controls, wind_ned, dt, substeps, params):
     Controls and wind are held over the tick (zero-order hold). Returns (new state, flags).
     """
     x = state.copy()
-    k1, k2, k3, k4, tmp, aux = _scratch(x.shape[0])
+    stages = _scratch(x.shape[0])
     h = dt / substeps
     events = 0
     lam = lam_tr = math.nan
     for _ in range(substeps):
-        bits, lam, lam_tr = _advance(x, controls, wind_ned, h, params, lam, lam_tr, k1, k2, k3, k4, tmp, aux)
+        bits, lam, lam_tr = _advance(x, controls, wind_ned, h, params, lam, lam_tr, stages)
         events |= bits
     if x[st.Z] >= -params[prm.CG_HEIGHT]:
         events |= ON_GROUND
@@ -138,11 +144,11 @@ def simulate(state, controls, wind_ned, dt, n_steps, params):
     trajectory = np.empty((n_steps + 1, n))
     x = state.copy()
     trajectory[0] = x
-    k1, k2, k3, k4, tmp, aux = _scratch(n)
+    stages = _scratch(n)
     lam = lam_tr = math.nan
     for k in range(n_steps):
         _events, lam, lam_tr = _advance(
-            x, controls, wind_ned, dt, params, lam, lam_tr, k1, k2, k3, k4, tmp, aux
+            x, controls, wind_ned, dt, params, lam, lam_tr, stages
         )
         trajectory[k + 1] = x
     return trajectory

@@ -18,6 +18,7 @@ import numpy as np
 import yaml
 
 from smoothflight.plant.errors import PlantError
+from smoothflight.plant.rotor import inflow_bound
 
 
 @dataclass(frozen=True)
@@ -169,7 +170,8 @@ def load_params(path: str | Path | None = None) -> XCellParams:
 
 
 # Index constants of the parameter array: raw values first (same meaning as the fields), then
-# quantities derived once in ``to_array``.
+# quantities derived once in ``to_array`` (from the raw values; change a value through
+# ``XCellParams.replace`` and ``to_array`` so that they follow).
 (
     GRAVITY, RHO, M_EMPTY, FUEL_CAPACITY, FUEL_BURN, FUEL_RATE,
     IXX_FULL, IYY_FULL, IZZ_FULL, IXX_EMPTY, IYY_EMPTY, IZZ_EMPTY,
@@ -181,8 +183,10 @@ def load_params(path: str | Path | None = None) -> XCellParams:
     P_MAX, P_IDLE, OMEGA_KNEE, I_ROT, KP, KI,
     COL_MAX, LON_MAX, LAT_MAX, PED_MAX, CG_HEIGHT,
     SIGMA_MR, DISC_MR, SIGMA_TR, DISC_TR, F_T, G_I, G_F,
+    A_SIGMA_MR, CD0_SIGMA_MR, INFLOW_BOUND_MR, A_SIGMA_TR, CD0_SIGMA_TR, INFLOW_BOUND_TR,
+    IXX_PER_FUEL, IYY_PER_FUEL, IZZ_PER_FUEL,
     N_PARAMS,
-) = range(66)
+) = range(75)
 
 
 def to_array(params: XCellParams) -> np.ndarray:
@@ -260,4 +264,15 @@ def to_array(params: XCellParams) -> np.ndarray:
     gap_m = p.mr_hub_height_m - p.tr_height_m
     out[G_I] = (p.tr_arm_m - p.mr_radius_m - p.tr_radius_m) / gap_m
     out[G_F] = (p.tr_arm_m - p.mr_radius_m + p.tr_radius_m) / gap_m
+    # Per-rotor products the derivative would otherwise form at every evaluation.
+    out[A_SIGMA_MR] = p.mr_lift_slope_per_rad * out[SIGMA_MR]
+    out[CD0_SIGMA_MR] = p.mr_profile_drag * out[SIGMA_MR]
+    out[INFLOW_BOUND_MR] = inflow_bound(p.mr_ct_max, p.mr_wake_coefficient, p.inflow_lambda_sq_floor)
+    out[A_SIGMA_TR] = p.tr_lift_slope_per_rad * out[SIGMA_TR]
+    out[CD0_SIGMA_TR] = p.tr_profile_drag * out[SIGMA_TR]
+    out[INFLOW_BOUND_TR] = inflow_bound(p.tr_ct_max, p.mr_wake_coefficient, p.inflow_lambda_sq_floor)
+    # Inertia grows linearly with the fuel on board (paper §3): kg·m² per kg, 0 without a tank.
+    for per_fuel, full, empty in ((IXX_PER_FUEL, IXX_FULL, IXX_EMPTY), (IYY_PER_FUEL, IYY_FULL, IYY_EMPTY),
+                                  (IZZ_PER_FUEL, IZZ_FULL, IZZ_EMPTY)):
+        out[per_fuel] = (out[full] - out[empty]) / p.fuel_capacity_kg if p.fuel_capacity_kg > 0.0 else 0.0
     return out

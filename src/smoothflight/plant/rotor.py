@@ -3,13 +3,18 @@
 All rotor quantities are non-dimensional on the tip speed ΩR, as in S1: μ (in-plane advance
 ratio), μ_z (axial, positive along +z, i.e. opposite the thrust), λ0 (inflow, positive through
 the disc in the thrust's wake direction).
+
+μ enters the rotor equations only squared. The ``*_mu_sq`` forms take μ² = (u² + v²)/(ΩR)²
+directly: the plant's derivative calls them, so no square root (and no squaring of its result)
+stands between the air-relative speeds and the inflow iteration. The μ forms are the same
+equations for tables and tests.
 """
 
 from __future__ import annotations
 
 import math
 
-from smoothflight.plant.compiled import jit
+from smoothflight.plant.compiled import inlined, jit
 
 THIRD = 1.0 / 3.0
 
@@ -18,17 +23,23 @@ BISECTION_TOLERANCE = 1e-15
 
 
 @jit
-def blade_thrust_coefficient(theta0, mu, mu_z, lambda0, a_sigma):
-    """Ideal thrust coefficient of an untwisted rotor (S1 Eq. 15.3)."""
-    return 0.5 * a_sigma * (theta0 * (THIRD + 0.5 * mu * mu) + 0.5 * (mu_z - lambda0))
+def thrust_coefficient_mu_sq(theta0, mu_sq, mu_z, lambda0, a_sigma):
+    """Ideal thrust coefficient of an untwisted rotor (S1 Eq. 15.3), from μ²."""
+    return 0.5 * a_sigma * (theta0 * (THIRD + 0.5 * mu_sq) + 0.5 * (mu_z - lambda0))
 
 
 @jit
-def inflow_guess(theta0, mu, mu_z, a_sigma, eta_w):
+def blade_thrust_coefficient(theta0, mu, mu_z, lambda0, a_sigma):
+    """Ideal thrust coefficient of an untwisted rotor (S1 Eq. 15.3)."""
+    return thrust_coefficient_mu_sq(theta0, mu * mu, mu_z, lambda0, a_sigma)
+
+
+@jit
+def inflow_guess(theta0, mu_sq, mu_z, a_sigma, eta_w):
     """Starting λ0 for the Newton loop: the axial-flight root of the momentum/blade-element
     pair (a quadratic), then two fixed-point passes with the in-plane advance ratio added."""
     k = 0.25 * a_sigma
-    c0 = 0.5 * a_sigma * (theta0 * (THIRD + 0.5 * mu * mu) + 0.5 * mu_z)
+    c0 = thrust_coefficient_mu_sq(theta0, mu_sq, mu_z, 0.0, a_sigma)
     if c0 >= 0.0:
         b = k - 2.0 * eta_w * mu_z
         lam_axial = (-b + math.sqrt(b * b + 8.0 * eta_w * c0)) / (4.0 * eta_w)
@@ -37,53 +48,79 @@ def inflow_guess(theta0, mu, mu_z, a_sigma, eta_w):
         lam_axial = (b - math.sqrt(b * b - 8.0 * eta_w * c0)) / (4.0 * eta_w)
     lam = lam_axial
     for _ in range(2):
-        lam = c0 / (2.0 * eta_w * math.sqrt(mu * mu + (lam - mu_z) ** 2) + k)
+        lam = c0 / (2.0 * eta_w * math.sqrt(mu_sq + (lam - mu_z) ** 2) + k)
     return lam
 
 
 @jit
-def multiple_roots_possible(theta0, mu, mu_z, a_sigma):
+def multiple_roots_possible_mu_sq(theta0, mu_sq, mu_z, a_sigma):
     """True where the inflow equation can have three roots (vortex ring): μ_z² > 8μ² with μ_z
     and C_T(λ0 = 0) of one sign. Elsewhere it has one root, reached from any start in the bracket."""
-    ct_zero = blade_thrust_coefficient(theta0, mu, mu_z, 0.0, a_sigma)
-    return mu_z * mu_z > 8.0 * mu * mu and mu_z * ct_zero > 0.0
+    ct_zero = thrust_coefficient_mu_sq(theta0, mu_sq, mu_z, 0.0, a_sigma)
+    return mu_z * mu_z > 8.0 * mu_sq and mu_z * ct_zero > 0.0
+
+
+@jit
+def multiple_roots_possible(theta0, mu, mu_z, a_sigma):
+    """``multiple_roots_possible_mu_sq`` for the advance ratio μ."""
+    return multiple_roots_possible_mu_sq(theta0, mu * mu, mu_z, a_sigma)
+
+
+@jit
+def inflow_bound(ct_max, eta_w, lam_sq_floor):
+    """B with |λ0| < B at every root: |C_T| ≤ C_T,max and Λ ≥ floor give |λ0| ≤ C_T,max/(2η_w√floor)."""
+    return 1.001 * ct_max / (2.0 * eta_w * math.sqrt(lam_sq_floor))
 
 
 @jit
 def inflow(theta0, mu, mu_z, a_sigma, ct_max, eta_w, f_j, lam_sq_floor, tol, max_iter, lam_start=math.nan):
+    """``inflow_mu_sq`` for the advance ratio μ: returns (λ0, C_T)."""
+    bound = inflow_bound(ct_max, eta_w, lam_sq_floor)
+    return inflow_mu_sq(
+        theta0, mu * mu, mu_z, a_sigma, ct_max, bound, eta_w, f_j, lam_sq_floor, tol, max_iter, lam_start
+    )
+
+
+@inlined
+def inflow_mu_sq(
+    theta0, mu_sq, mu_z, a_sigma, ct_max, bound, eta_w, f_j, lam_sq_floor, tol, max_iter, lam_start
+):
     """Uniform inflow λ0 and thrust coefficient C_T by relaxed Newton steps (S1 Eqs. 15.3–15.7).
 
     g(λ) = λ − C_T(λ)/(2η_w√Λ), Λ = max(μ² + (λ − μ_z)², floor); with C_T clipped at ±C_T,max
     (stall) the slope dC_T/dλ is 0 instead of −aσ/4. S1's relaxation f_j damps steps larger than
     0.01 (far from the root); from the ``inflow_guess`` start, full Newton steps converge
     quadratically in two or three iterations. The iteration is safeguarded: |C_T| ≤ C_T,max and
-    Λ ≥ floor bound the root within ±B, B = C_T,max/(2η_w√floor), every evaluation narrows that
+    Λ ≥ floor bound the root within ±B (``inflow_bound``), every evaluation narrows that
     bracket by the sign of g, and a step that would leave it, or that is not at most half the
     previous one, bisects instead. So even in the vortex-ring corner (μ ≈ 0, λ0 ≈ μ_z, where g
     is not monotonic and plain Newton wanders) it ends on a root of the floored equation.
     ``lam_start`` (warm start, e.g. the previous RK4 stage's λ0) replaces the ``inflow_guess``
     start where the root is unique; NaN, a start outside the bracket or the three-root region
-    (``multiple_roots_possible``) use the cold start, so both pick the same root.
+    (``multiple_roots_possible_mu_sq``) use the cold start, so both pick the same root.
+    Compiled inline into its callers (the derivative calls it twice per evaluation).
     Returns (λ0, C_T).
     """
-    bound = 1.001 * ct_max / (2.0 * eta_w * math.sqrt(lam_sq_floor))
     lo, hi = -bound, bound
     lam = lam_start
-    if not lo < lam < hi or multiple_roots_possible(theta0, mu, mu_z, a_sigma):
-        lam = inflow_guess(theta0, mu, mu_z, a_sigma, eta_w)
+    if not lo < lam < hi or multiple_roots_possible_mu_sq(theta0, mu_sq, mu_z, a_sigma):
+        lam = inflow_guess(theta0, mu_sq, mu_z, a_sigma, eta_w)
         if not lo < lam < hi:
             lam = 0.0
+    # C_T is linear in λ0 (Eq. 15.3): C_T = C_T(0) + dC_T/dλ0 · λ0, one fused step per pass.
+    ct_zero = thrust_coefficient_mu_sq(theta0, mu_sq, mu_z, 0.0, a_sigma)
+    dct_ideal = -0.25 * a_sigma
     last_step = math.inf
     for _ in range(int(max_iter)):
-        ct = blade_thrust_coefficient(theta0, mu, mu_z, lam, a_sigma)
-        dct = -0.25 * a_sigma
+        ct = ct_zero + dct_ideal * lam
+        dct = dct_ideal
         if ct > ct_max:
             ct = ct_max
             dct = 0.0
         elif ct < -ct_max:
             ct = -ct_max
             dct = 0.0
-        big_lambda = mu * mu + (lam - mu_z) ** 2
+        big_lambda = mu_sq + (lam - mu_z) ** 2
         # Where Λ is floored it does not change with λ, and its term leaves the slope.
         dlambda_term = ct * (lam - mu_z)
         if big_lambda < lam_sq_floor:
@@ -110,7 +147,7 @@ def inflow(theta0, mu, mu_z, a_sigma, ct_max, eta_w, f_j, lam_sq_floor, tol, max
         # ≲ 100 here); a bisection step only bounds the error by itself.
         if last_step < (tol if newton else BISECTION_TOLERANCE):
             break
-    ct = blade_thrust_coefficient(theta0, mu, mu_z, lam, a_sigma)
+    ct = ct_zero + dct_ideal * lam
     if ct > ct_max:
         ct = ct_max
     elif ct < -ct_max:
@@ -119,9 +156,15 @@ def inflow(theta0, mu, mu_z, a_sigma, ct_max, eta_w, f_j, lam_sq_floor, tol, max
 
 
 @jit
+def torque_coefficient_mu_sq(ct, lambda0, mu_sq, mu_z, cd0_sigma):
+    """C_Q = C_T(λ0 − μ_z) + (C_D0 σ/8)(1 + 7μ²/3) (S1 Eqs. 15.11–15.12), from μ²."""
+    return ct * (lambda0 - mu_z) + cd0_sigma / 8.0 * (1.0 + 7.0 / 3.0 * mu_sq)
+
+
+@jit
 def torque_coefficient(ct, lambda0, mu, mu_z, cd0_sigma):
     """C_Q = C_T(λ0 − μ_z) + (C_D0 σ/8)(1 + 7μ²/3) (S1 Eqs. 15.11–15.12)."""
-    return ct * (lambda0 - mu_z) + cd0_sigma / 8.0 * (1.0 + 7.0 / 3.0 * mu * mu)
+    return torque_coefficient_mu_sq(ct, lambda0, mu * mu, mu_z, cd0_sigma)
 
 
 @jit
