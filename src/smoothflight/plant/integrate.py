@@ -119,12 +119,12 @@ def _scratch(n):
 
 
 @jit
-def step(state, controls, wind_ned, dt, substeps, params):
-    """Advance one control tick of ``dt`` seconds in ``substeps`` equal RK4 sub-steps.
+def advance_tick(x, controls, wind_ned, dt, substeps, params):
+    """``step`` in place: advance the state array ``x`` itself by one tick; returns the flags.
 
-    Controls and wind are held over the tick (zero-order hold). Returns (new state, flags).
+    The closed loop keeps one state array and calls this every T_s: returning a new array from
+    compiled code costs about 1 µs per call in boxing, a sixth of the tick's integration.
     """
-    x = state.copy()
     stages = _scratch(x.shape[0])
     h = dt / substeps
     events = 0
@@ -134,7 +134,17 @@ def step(state, controls, wind_ned, dt, substeps, params):
         events |= bits
     if x[st.Z] >= -params[prm.CG_HEIGHT]:
         events |= ON_GROUND
-    return x, events
+    return events
+
+
+@jit
+def step(state, controls, wind_ned, dt, substeps, params):
+    """Advance one control tick of ``dt`` seconds in ``substeps`` equal RK4 sub-steps.
+
+    Controls and wind are held over the tick (zero-order hold). Returns (new state, flags).
+    """
+    x = state.copy()
+    return x, advance_tick(x, controls, wind_ned, dt, substeps, params)
 
 
 @jit

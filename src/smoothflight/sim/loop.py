@@ -43,8 +43,7 @@ from smoothflight.fsm import step as fsm_step
 from smoothflight.fsm.rejoin import rejoin_time_bound_s
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
-from smoothflight.plant.integrate import MAX_STEP_S, ON_GROUND
-from smoothflight.plant.integrate import step as plant_step
+from smoothflight.plant.integrate import MAX_STEP_S, ON_GROUND, advance_tick
 from smoothflight.plant.trim import MAX_TRIM_SPEED_MPS
 from smoothflight.plant.wind import TurningWind, wind_series
 from smoothflight.sim import faults as flt
@@ -414,7 +413,7 @@ def fly(
             pacing_samples.append((c1 - c0 + time.thread_time_ns() - c2) / 1000.0)
         # The sticks go into the plant's control vector by one struct write, like the log row.
         stick_format.pack_into(controls_buffer, 0, *delivered)
-        x, flags = plant_step(x, controls, wind[k], ts, substeps, p if k < k_lost else p_lost)
+        flags = advance_tick(x, controls, wind[k], ts, substeps, p if k < k_lost else p_lost)
         contact = 1 if flags & ON_GROUND else 0
         if pacing_samples is not None:
             late = time.perf_counter() - (wall0 + (k + 1) * ts)
