@@ -74,6 +74,17 @@ def largest_velocity_step(outputs):
     return float(np.max(np.linalg.norm(np.diff(v, axis=0), axis=1)))
 
 
+def short_of_the_floor(out) -> bool:
+    """A sinking reference closer to its floor than its gentle braking distance: it must stop at
+    the floor (``descent_start_height_m``, or the ground below it; docs/fsm.md), so its sink rate
+    may fall faster than ``brake_decel_mps2`` there."""
+    if out.vz <= 0.0:
+        return False
+    floor = -CONFIG.descent_start_height_m if out.z < -CONFIG.descent_start_height_m else 0.0
+    braking = out.vz * math.hypot(out.vx, out.vy, out.vz) / (2.0 * CONFIG.brake_decel_mps2)
+    return floor - out.z < braking
+
+
 def visit_ticks(rendering, mode):
     return np.flatnonzero(rendering.mode == mode)
 
@@ -109,7 +120,10 @@ def test_pilot_assist_from_every_state_and_a_bumpless_rejoin(mode, data, hold, p
     after = outputs[back - 1 :]
     natural = largest_velocity_step(rendering_outputs(rendering))
     allowed = max(natural, CONFIG.brake_decel_mps2 * TS, 3.0 * CONFIG.rejoin_accel_mps2 * TS, V_EPSILON)
-    assert largest_velocity_step(after) <= allowed + 1e-9
+    gentle = [
+        (a, b if not short_of_the_floor(a) else b._replace(vz=a.vz)) for a, b in itertools.pairwise(after)
+    ]
+    assert max(largest_velocity_step(pair) for pair in gentle) <= allowed + 1e-9
     for a, b in itertools.pairwise(after):
         moved = math.dist(a[:3], b[:3])
         speed = max(math.hypot(*a[3:6]), math.hypot(*b[3:6]))

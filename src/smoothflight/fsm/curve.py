@@ -8,11 +8,11 @@ tick constant and the position within 1e-12 m of the distance l along the curve.
 
 from __future__ import annotations
 
-import bisect
 import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from smoothflight.mission import V_EPSILON
 from smoothflight.trajectory.segment import Segment, SegmentKind
@@ -22,8 +22,6 @@ STEP_RULE: tuple[tuple[float, float], ...] = tuple(
     (float(0.5 * (1.0 + n)), float(0.5 * w)) for n, w in zip(_NODES, _WEIGHTS, strict=True)
 )
 """5-point Gauss-Legendre on [0, 1] (nodes, weights): exact to degree 9 over one tick's step."""
-(_N0, _W0), (_N1, _W1), (_N2, _W2), (_N3, _W3), (_N4, _W4) = STEP_RULE
-sqrt = math.sqrt
 
 STEP_PANELS_PER_PANEL = 4
 """A sharply bent segment needs P panels for Eq. 3's 8-point rule to reach 1e-12 (``Segment.panels``);
@@ -119,18 +117,19 @@ def tangent(c: Curve, u: float) -> tuple[float, float, float]:
     )
 
 
-def _split_length(c: Curve, u0: float, u1: float) -> float:
-    """∫_{u0}^{u1} |p'| by STEP_RULE, cut at the segment's edges (where |p'| may vanish and kink)
-    and on equal pieces no wider than ``c.step_panel`` nor a quarter of the Eq. 3 piece they lie in."""
-    edges = c.edges
-    q4, q3, q2, q1, q0 = c.q4, c.q3, c.q2, c.q1, c.q0
-    k = bisect.bisect_right(edges, u0) - 1
+@njit(cache=True)
+def _length(q4, q3, q2, q1, q0, step_panel, edges, u0, u1):
+    """∫_{u0}^{u1} |p'| by STEP_RULE, cut at the segment's ``edges`` (where |p'| may vanish and kink)
+    and on equal pieces no wider than ``step_panel`` nor a quarter of the Eq. 3 piece they lie in."""
+    k = 0
+    while k + 1 < len(edges) and edges[k + 1] <= u0:
+        k += 1
     total = 0.0
     left = u0
     while left < u1:
         piece_end = edges[k + 1] if k + 1 < len(edges) else 1.0
         right = min(u1, piece_end)
-        width = min(c.step_panel, (piece_end - edges[k]) / STEP_PANELS_PER_PANEL)
+        width = min(step_panel, (piece_end - edges[k]) / STEP_PANELS_PER_PANEL)
         pieces = max(1, math.ceil((right - left) / width))
         h = (right - left) / pieces
         part = 0.0
@@ -147,17 +146,11 @@ def _split_length(c: Curve, u0: float, u1: float) -> float:
     return total
 
 
-def advance_u(c: Curve, u0: float, ds: float) -> float:
-    """The u > u0 with ∫_{u0}^{u} |p'| = ds: bracketed Newton from a midpoint predictor.
-
-    Only the step is integrated, so the cost does not grow along the segment. Newton stops once
-    a correction is below NEWTON_SETTLED × ds: the corrected u then errs by about the square of
-    that, far below ARC_TOLERANCE, so the position stays at distance l along the curve (issue 2's
-    arc-length rendering, done incrementally). Bisection takes over where |p'| vanishes.
-    """
+@njit(cache=True)
+def _advance_u(q4, q3, q2, q1, q0, step_panel, edges, u0, ds):
+    """:func:`advance_u` on the curve's quartic |p'|², its step panel and its edges."""
     if ds <= 0.0:
         return u0
-    q4, q3, q2, q1, q0 = c.q4, c.q3, c.q2, c.q1, c.q0
     q = (((q4 * u0 + q3) * u0 + q2) * u0 + q1) * u0 + q0
     f0 = math.sqrt(q) if q > 0.0 else 0.0
     low, high = u0, 1.0
@@ -170,30 +163,8 @@ def advance_u(c: Curve, u0: float, ds: float) -> float:
         u = 0.5 * (low + high)
     settled = NEWTON_SETTLED * ds
     tolerance = ARC_TOLERANCE * (ds + 1.0)
-    step_panel = c.step_panel
-    smooth = len(c.edges) == 2
     for _ in range(ARC_ITERATIONS):
-        h = u - u0
-        if h <= step_panel and smooth:
-            # STEP_RULE written out: this sum is most of the tick's cost.
-            t = u0 + h * _N0
-            q = (((q4 * t + q3) * t + q2) * t + q1) * t + q0
-            total = _W0 * sqrt(q) if q > 0.0 else 0.0
-            t = u0 + h * _N1
-            q = (((q4 * t + q3) * t + q2) * t + q1) * t + q0
-            total += _W1 * sqrt(q) if q > 0.0 else 0.0
-            t = u0 + h * _N2
-            q = (((q4 * t + q3) * t + q2) * t + q1) * t + q0
-            total += _W2 * sqrt(q) if q > 0.0 else 0.0
-            t = u0 + h * _N3
-            q = (((q4 * t + q3) * t + q2) * t + q1) * t + q0
-            total += _W3 * sqrt(q) if q > 0.0 else 0.0
-            t = u0 + h * _N4
-            q = (((q4 * t + q3) * t + q2) * t + q1) * t + q0
-            total += _W4 * sqrt(q) if q > 0.0 else 0.0
-            error = h * total - ds
-        else:
-            error = _split_length(c, u0, u) - ds
+        error = _length(q4, q3, q2, q1, q0, step_panel, edges, u0, u) - ds
         if -tolerance <= error <= tolerance:
             return u
         if error > 0.0:
@@ -210,6 +181,18 @@ def advance_u(c: Curve, u0: float, ds: float) -> float:
                 continue
         u = 0.5 * (low + high)
     return u
+
+
+def advance_u(c: Curve, u0: float, ds: float) -> float:
+    """The u > u0 with ∫_{u0}^{u} |p'| = ds: bracketed Newton from a midpoint predictor.
+
+    Only the step is integrated, so the cost does not grow along the segment. Newton stops once
+    a correction is below NEWTON_SETTLED × ds: the corrected u then errs by about the square of
+    that, far below ARC_TOLERANCE, so the position stays at distance l along the curve (issue 2's
+    arc-length rendering, done incrementally). Bisection takes over where |p'| vanishes. The
+    Newton loop is compiled (numba): in Python it was 40 % of the FSM's tick.
+    """
+    return _advance_u(c.q4, c.q3, c.q2, c.q1, c.q0, c.step_panel, c.edges, u0, ds)
 
 
 def advance_distance(c: Curve, l: float, ts: float) -> float:  # noqa: E741 - Γ's l
