@@ -21,6 +21,14 @@ def commanded(cannot_hold: bool, **vehicle):
     return new
 
 
+def test_a_safe_landing_holds_where_the_vehicle_is_and_keeps_the_heading_reference():
+    plan = line_plan()
+    state = at(plan, Mode.HOVER, i=2, x=12.0, z=-10.0, psi=0.3)
+    _, out = step(state, report(state, safe_landing=REASON, x=12.4, y=-0.2, z=-9.7, vx=0.5, psi=0.33))
+    assert (out.x, out.y, out.z, out.vx) == (12.4, -0.2, -9.7, 0.5)
+    assert out.psi == 0.3  # not the vehicle's 0.33: the autopilot sees no heading step
+
+
 def test_a_safe_landing_holds_its_time_before_the_descent():
     config = FsmConfig()
     state = commanded(False)

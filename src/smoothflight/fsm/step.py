@@ -364,6 +364,8 @@ def _safe_landing(state: FsmState, report: VehicleReport) -> tuple[FsmState, Out
 
     In the air (Takeoff, Hover, WP_follow): Hover where the vehicle is, braking from its own
     velocity (so nothing jumps), ``aborted`` so that the hover ends in Descent, not the mission.
+    The heading reference is kept: the vehicle was tracking it, and taking the vehicle's heading
+    instead stepped ψ_fsm, which the autopilot's heading-rate feed-forward turned into a pedal kick.
     On the ground (Ground, Runup): End, the mission is not flown. WP_land and Descent are already
     landing and go on; the reason is logged.
     """
@@ -375,7 +377,7 @@ def _safe_landing(state: FsmState, report: VehicleReport) -> tuple[FsmState, Out
     return _emit(
         state._replace(
             mode=_HOVER, k=state.k + 1, ticks=1, x=report.x, y=report.y, z=report.z, vx=report.vx,
-            vy=report.vy, vz=report.vz, psi=wrap(report.psi), rejoin=False, aborted=True, events=events,
+            vy=report.vy, vz=report.vz, rejoin=False, aborted=True, events=events,
         )
     )
 
