@@ -42,6 +42,18 @@ def test_report_figures_are_inline_in_the_html_and_linked_from_the_markdown(tmp_
     assert len(outcome.claims) == 18
 
 
+def test_figures_drawn_on_two_processes_are_the_bytes_drawn_on_one(tmp_path):
+    suite = Suite("mini", ("line-1", "circle-50"), CONFIG_NAMES, 1)
+    folders = {workers: tmp_path / f"workers-{workers}" for workers in (1, 2)}
+    for workers, folder in folders.items():
+        # The synthetic run is the same in every process, so the pool's size only changes where
+        # the figures are drawn (campaign.py draws them on the local pool's workers).
+        run_campaign(CampaignOptions(suite, 1, folder, LocalPool(workers), EXAMPLES), run_fn=synthetic_run)
+    one, two = (sorted((folder / "figures").iterdir()) for folder in folders.values())
+    assert [p.name for p in one] == [p.name for p in two] and len(one) == 6
+    assert all(a.read_bytes() == b.read_bytes() for a, b in zip(one, two, strict=True))
+
+
 def test_campaign_command_runs_the_quick_suite(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(flight, "run_one", synthetic_run)
     code = main(["campaign", "--suite", "quick", "--out", str(tmp_path), "--workers", "1"])

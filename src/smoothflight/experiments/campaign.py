@@ -18,7 +18,14 @@ from smoothflight.experiments.figures import save_png
 from smoothflight.experiments.flight import PAPER_ENDS
 from smoothflight.experiments.record import RunRecord
 from smoothflight.experiments.report import RunInfo, build_report
-from smoothflight.experiments.runner import Backend, DaskCluster, RunFunction, run_all
+from smoothflight.experiments.runner import (
+    Backend,
+    DaskCluster,
+    LocalPool,
+    RunFunction,
+    default_workers,
+    run_all,
+)
 from smoothflight.experiments.scenarios import RunKey, Suite, load_suite, run_keys
 from smoothflight.experiments.table import MetricTable, table_from_records, write_metrics_csv
 from smoothflight.trajectory.plan import EndTangents
@@ -77,7 +84,8 @@ def run_campaign(
         options.suite.name, options.seeds, backend_label(options.backend), options.ends.value, wall, cached,
         options.estimator,
     )
-    blocks = build_report(info, table, claims, records, scenarios, TRACE_SEED)
+    drawers = options.backend.workers if isinstance(options.backend, LocalPool) else default_workers()
+    blocks = build_report(info, table, claims, records, scenarios, TRACE_SEED, drawers)
     for block in blocks:
         if isinstance(block, Image):
             save_png(block.png, out / "figures" / block.name)

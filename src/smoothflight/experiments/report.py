@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 from smoothflight.experiments import figures
@@ -122,14 +123,41 @@ def _traces(records: Mapping[RunKey, RunRecord], scenario: str, configs: Sequenc
     return traces if len(traces) == len(configs) else None
 
 
+@dataclass(frozen=True)
+class Drawing:
+    """A figure still to draw: ``figures.<function>(*args)``, saved as ``name`` with ``caption``."""
+
+    name: str
+    function: str
+    args: tuple
+    caption: str
+
+
+def _png(drawing: Drawing) -> bytes:
+    return figures.png_bytes(getattr(figures, drawing.function)(*drawing.args))
+
+
+def drawn(blocks: Sequence[Block | Drawing], workers: int = 1) -> list[Block]:
+    """``blocks`` with every Drawing drawn into an Image, on ``workers`` local processes: the figures
+    are independent, and drawing them one after the other was a sixth of the paper suite's time."""
+    drawings = [b for b in blocks if isinstance(b, Drawing)]
+    if workers > 1 and len(drawings) > 1:
+        with ProcessPoolExecutor(max_workers=min(workers, len(drawings))) as pool:
+            pngs = iter(list(pool.map(_png, drawings)))
+    else:
+        pngs = iter([_png(d) for d in drawings])
+    return [Image(b.name, next(pngs), b.caption) if isinstance(b, Drawing) else b for b in blocks]
+
+
 def family_blocks(
     table: MetricTable,
     records: Mapping[RunKey, RunRecord],
     scenarios: Mapping[str, Scenario],
     trace_seed: int,
-) -> list[Block]:
+) -> list[Block | Drawing]:
+    """Tables and figures per trajectory family; the figures as Drawings (:func:`drawn` draws them)."""
     band = figures.baseline_band(table, STATE_QUANTITIES + EFFORT_QUANTITIES)
-    blocks: list[Block] = [Heading(2, "Results per trajectory family")]
+    blocks: list[Block | Drawing] = [Heading(2, "Results per trajectory family")]
     if band is not None:
         blocks.append(
             Paragraph(
@@ -149,18 +177,20 @@ def family_blocks(
         blocks.append(Paragraph("Average error E (Eq. 7), mean ± sample standard deviation over the seeds:"))
         blocks.append(quantity_table(table, present, STATE_QUANTITIES))
         blocks.append(
-            Image(
+            Drawing(
                 f"{group}-error.png",
-                figures.png_bytes(figures.error_figure(table, group, band)),
+                "error_figure",
+                (table, group, band),
                 f"Like {ERROR_FIGURES[group]}: {group} average error per configuration",
             )
         )
         blocks.append(Paragraph("Control effort, σ and max |δ| of each input:"))
         blocks.append(quantity_table(table, present, EFFORT_QUANTITIES))
         blocks.append(
-            Image(
+            Drawing(
                 f"{group}-effort.png",
-                figures.png_bytes(figures.effort_figure(table, group, band)),
+                "effort_figure",
+                (table, group, band),
                 f"Like {EFFORT_FIGURES[group]}: {group} control effort per configuration",
             )
         )
@@ -176,9 +206,10 @@ def family_blocks(
             if s in PATH_FIGURES and traces is not None:
                 title = f"{s}: rendered and flown paths, seed {trace_seed}"
                 blocks.append(
-                    Image(
+                    Drawing(
                         f"{s}-paths.png",
-                        figures.png_bytes(figures.path_figure(scenarios[s].mission, traces, title)),
+                        "path_figure",
+                        (scenarios[s].mission, traces, title),
                         f"Like {PATH_FIGURES[s]}: {title} (nn and ss)",
                     )
                 )
@@ -186,9 +217,10 @@ def family_blocks(
         if SCHEDULE_SCENARIO in present and traces is not None:
             title = f"{SCHEDULE_SCENARIO}: speed schedule and flown speed, seed {trace_seed}"
             blocks.append(
-                Image(
+                Drawing(
                     f"{SCHEDULE_SCENARIO}-schedule.png",
-                    figures.png_bytes(figures.schedule_figure(traces, title)),
+                    "schedule_figure",
+                    (traces, title),
                     f"Like Fig. 13: {title} (sr and ss)",
                 )
             )
@@ -230,9 +262,11 @@ def build_report(
     records: Mapping[RunKey, RunRecord],
     scenarios: Mapping[str, Scenario],
     trace_seed: int = 0,
+    workers: int = 1,
 ) -> list[Block]:
+    """The whole report; its figures drawn on ``workers`` local processes."""
     return (
         summary_blocks(info, table, records)
         + claim_blocks(results)
-        + family_blocks(table, records, scenarios, trace_seed)
+        + drawn(family_blocks(table, records, scenarios, trace_seed), workers)
     )
