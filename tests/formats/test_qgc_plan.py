@@ -4,38 +4,17 @@ against the mission derived by hand, and every malformed-file case."""
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 
 import pytest
 
 from smoothflight.errors import MissionError
 from smoothflight.formats import import_mission, load_mission
+from tests.formats.hand_geodesy import HAND_M, east_m, north_m
 
 FIXTURES = Path(__file__).parent / "fixtures"
 ZURICH = (47.3977419, 8.545594, 487.989)
 """PX4's simulated home (QGroundControl's plan-file documentation uses it)."""
-
-A_M = 6378137.0
-F = 1 / 298.257223563
-E2 = F * (2 - F)
-"""WGS-84 semi-major axis and flattening (NIMA TR8350.2)."""
-
-HAND_M = 0.005
-"""First-order offsets below are exact to about 1 mm over these 100 m legs; 5 mm leaves margin."""
-
-
-def north_m(lat0_deg: float, h_m: float, dlat_deg: float) -> float:
-    """Meridian arc at height h ≈ (M + h)·Δφ, M = a(1−e²)/(1−e² sin²φ)^(3/2)."""
-    s = math.sin(math.radians(lat0_deg))
-    return (A_M * (1 - E2) / (1 - E2 * s * s) ** 1.5 + h_m) * math.radians(dlat_deg)
-
-
-def east_m(lat0_deg: float, h_m: float, dlon_deg: float) -> float:
-    """Parallel arc at height h ≈ (N + h)·cos φ·Δλ, N = a/√(1−e² sin²φ)."""
-    phi = math.radians(lat0_deg)
-    return (A_M / math.sqrt(1 - E2 * math.sin(phi) ** 2) + h_m) * math.cos(phi) * math.radians(dlon_deg)
-
 
 def assert_mission(mission, expected) -> None:
     """``expected``: (x, y, alt, v, hover) per waypoint; positions to HAND_M, speeds/holds exactly."""

@@ -3,37 +3,17 @@ malformed-line case with a one-line error naming the line."""
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import pytest
 
 from smoothflight.errors import MissionError
 from smoothflight.formats import import_mission, load_mission
+from tests.formats.hand_geodesy import HAND_M, east_m, north_m
 
 FIXTURES = Path(__file__).parent / "fixtures"
 CMAC = (-35.363262, 149.165237, 584.0)
 """ArduPilot SITL's default home (Canberra Model Aircraft Club)."""
-
-A_M = 6378137.0
-F = 1 / 298.257223563
-E2 = F * (2 - F)
-"""WGS-84 (NIMA TR8350.2)."""
-
-HAND_M = 0.005
-
-
-def north_m(lat0_deg: float, h_m: float, dlat_deg: float) -> float:
-    """(M + h)·Δφ with M = a(1−e²)/(1−e² sin²φ)^(3/2)."""
-    s = math.sin(math.radians(lat0_deg))
-    return (A_M * (1 - E2) / (1 - E2 * s * s) ** 1.5 + h_m) * math.radians(dlat_deg)
-
-
-def east_m(lat0_deg: float, h_m: float, dlon_deg: float) -> float:
-    """(N + h)·cos φ·Δλ with N = a/√(1−e² sin²φ)."""
-    phi = math.radians(lat0_deg)
-    return (A_M / math.sqrt(1 - E2 * math.sin(phi) ** 2) + h_m) * math.cos(phi) * math.radians(dlon_deg)
-
 
 def test_mission_planner_file_imports_to_the_hand_derived_mission():
     imported = import_mission(FIXTURES / "mission_planner.waypoints")
