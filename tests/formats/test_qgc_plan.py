@@ -16,6 +16,7 @@ FIXTURES = Path(__file__).parent / "fixtures"
 ZURICH = (47.3977419, 8.545594, 487.989)
 """PX4's simulated home (QGroundControl's plan-file documentation uses it)."""
 
+
 def assert_mission(mission, expected) -> None:
     """``expected``: (x, y, alt, v, hover) per waypoint; positions to HAND_M, speeds/holds exactly."""
     got = [(w.x, w.y, w.alt, w.v, w.hover) for w in mission.waypoints]

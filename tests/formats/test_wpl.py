@@ -15,6 +15,7 @@ FIXTURES = Path(__file__).parent / "fixtures"
 CMAC = (-35.363262, 149.165237, 584.0)
 """ArduPilot SITL's default home (Canberra Model Aircraft Club)."""
 
+
 def test_mission_planner_file_imports_to_the_hand_derived_mission():
     imported = import_mission(FIXTURES / "mission_planner.waypoints")
     lat0, _, h0 = CMAC
