@@ -210,3 +210,12 @@ def test_on_rotor_speed_the_reference_climb_is_fed_forward_through_the_heave_mod
     expected = (config.trim.omega_radps - dv * (rotor.gains.kp + rotor.per_climb_radps_per_mps)
                 - accel * rotor.per_climb_accel_radps_per_mps2)
     assert ap.omega_c == pytest.approx(expected, abs=1e-9)
+
+
+def test_the_sticks_applied_are_the_ground_sticks_before_the_first_tick_then_the_last_output(config):
+    """``AutopilotState.applied`` is what a pilot taking over holds (sim/loop.py)."""
+    ap = AutopilotState(config, HOVER)
+    assert ap.applied() == config.ground
+    out = step(config, ap, vehicle(config, x=0.5), psi=0.1)
+    assert ap.applied() == out
+    assert out != tuple(config.trim.sticks)

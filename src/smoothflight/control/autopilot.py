@@ -29,14 +29,16 @@ implied by the attitude, climb rate), so that the first automatic tick continues
 
 from __future__ import annotations
 
+import itertools
 import math
+import struct
 from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 
 from smoothflight.control.manual import Sticks
-from smoothflight.control.pid import INTEGRAL, STATE_SIZE, PidGains, PidLimits, pid_update
+from smoothflight.control.pid import INTEGRAL, STATE_SIZE, PidGains, PidLimits, pid_row_update
 from smoothflight.control.schedule import GainTable, SchedulerState, schedule_step
 
 U, V, W, P, Q, R, PHI, THETA, PSI, A1, B1, OMEGA, X, Y, Z = range(15)
@@ -51,6 +53,9 @@ with the collective stuck."""
 
 _new = tuple.__new__
 """Builds the Sticks from a tuple without its keyword-parsing ``__new__`` (twice as fast)."""
+
+_GAIN_ROWS = struct.Struct(f"={len(LOOPS) * len(PidGains._fields)}d")
+"""The scheduled rows of ``AutopilotState.gains`` (Kp, Ti, Td, Kd per loop) as one struct."""
 
 GROUND_MODES = frozenset({0, 1, 2})
 """Off, Ground, Runup: the vehicle sits on the ground with the ground sticks applied."""
@@ -126,7 +131,8 @@ class AutopilotState:
     last tick, the last ψ_fsm and v_fsm,d."""
 
     __slots__ = (
-        "constants", "gains", "gains_source", "hold", "limits", "omega_c", "out", "phi_ref", "pids",
+        "constants", "gains", "gains_buffer", "gains_source", "hold", "limits", "omega_c", "out", "phi_ref",
+        "pids",
         "psi_fsm", "psi_ref", "schedule", "theta_ref", "v_d", "v_d_fsm", "v_e", "v_n",
     )
 
@@ -135,6 +141,7 @@ class AutopilotState:
         self.pids = np.zeros((len(LOOPS) + 1, STATE_SIZE))
         self.gains_source: tuple[PidGains, ...] = self.schedule.current
         self.gains = _gain_rows(config, self.gains_source)
+        self.gains_buffer = memoryview(self.gains).cast("B")
         self.limits = np.array(
             [(lim.u_min, lim.u_max, lim.tt_s) for lim in (*config.limits, config.rotor_speed.limits)],
             dtype=np.float64,
@@ -147,6 +154,7 @@ class AutopilotState:
             dtype=np.float64,
         )
         self.out = np.zeros(OUT_OMEGA_C + 1)
+        self.out[:OUT_THR + 1] = config.ground  # before the first tick the ground sticks are applied
         self.phi_ref = trim.phi_rad
         self.theta_ref = trim.theta_rad
         self.psi_ref = 0.0
@@ -156,10 +164,20 @@ class AutopilotState:
         self.omega_c = trim.omega_radps
         self.hold = FLY
 
+    def applied(self) -> Sticks:
+        """The sticks the last cascade tick applied (``out``'s first five entries)."""
+        return _new(Sticks, self.out[:OUT_THR + 1].tolist())
+
 
 def _gain_rows(config: AutopilotConfig, scheduled: tuple[PidGains, ...]) -> np.ndarray:
     """The gains in force, one row per loop: the scheduled ones, then ``CLIMB_ROTOR``'s."""
     return np.array((*scheduled, config.rotor_speed.gains), dtype=np.float64)
+
+
+def _write_gains(state: AutopilotState, scheduled: tuple[PidGains, ...]) -> None:
+    """``scheduled`` into the scheduled rows of ``state.gains``, in place: in a gain transition this
+    runs every tick, and one struct write costs a quarter of building the array anew."""
+    _GAIN_ROWS.pack_into(state.gains_buffer, 0, *itertools.chain.from_iterable(scheduled))
 
 
 @njit("float64(float64)", cache=True)
@@ -171,8 +189,8 @@ def wrap_pi(angle: float) -> float:
 @njit(cache=True, inline="always")
 def _loop(pids, gains, limits, j, h, r, y, ff, rate, measured_rate, track, tracking):
     """Loop ``j`` of the PID array, with its gains and limits rows."""
-    return pid_update(
-        pids[j], gains[j, 0], gains[j, 1], gains[j, 2], gains[j, 3], limits[j, 0], limits[j, 1],
+    return pid_row_update(
+        pids, j, gains[j, 0], gains[j, 1], gains[j, 2], gains[j, 3], limits[j, 0], limits[j, 1],
         limits[j, 2], h, r, y, ff, rate, measured_rate, track, tracking,
     )
 
@@ -278,11 +296,38 @@ def autopilot_step(
     attitude references computed are left in ``state.phi_ref``, ``state.theta_ref``,
     ``state.psi_ref``, the body velocity rotated to NED in ``state.v_n``, ``state.v_e``,
     ``state.v_d`` (the vehicle's report to the FSM uses the same rotation), Ω_c in ``state.omega_c``.
+
+    The tick is :func:`begin_tick`, :func:`cascade` and :func:`end_tick`; the closed loop calls
+    the three itself, so that the compiled cascade hands its output to the plant without Python.
     """
+    held = begin_tick(config, state, psi_fsm, v_fsm[2], m0, m_a, sticks_man, stuck_col)
+    if not isinstance(x, np.ndarray):
+        x = np.asarray(x, dtype=np.float64)
+    cascade(
+        state.pids, state.gains, state.limits, state.constants, x, *x_fsm, *v_fsm, psi_fsm, state.psi_fsm,
+        state.v_d_fsm, state.hold, *held, state.out,
+    )
+    end_tick(state, psi_fsm, v_fsm[2])
+    return sticks_man if state.hold == MANUAL else state.applied()
+
+
+def begin_tick(
+    config: AutopilotConfig,
+    state: AutopilotState,
+    psi_fsm: float,
+    v_d_fsm: float,
+    m0: int,
+    m_a: int,
+    sticks_man: Sticks | None,
+    stuck_col: float | None,
+) -> Sticks:
+    """The tick before the cascade: the gains scheduled for ``m0``, the hold mode chosen (left in
+    ``state.hold``); returns the sticks the cascade holds (the pilot's, the ground's, or the
+    ground's with the stuck collective)."""
     gains = schedule_step(config.table, state.schedule, m0, config.h_s)
     if gains is not state.gains_source:
         state.gains_source = gains
-        state.gains = _gain_rows(config, gains)
+        _write_gains(state, gains)
     if m_a == 0:
         hold, held = MANUAL, sticks_man
     elif m0 in GROUND_MODES:
@@ -296,21 +341,17 @@ def autopilot_step(
     state.hold = hold
     if state.psi_fsm is None:
         state.psi_fsm = psi_fsm
-        state.v_d_fsm = v_fsm[2]
-    if not isinstance(x, np.ndarray):
-        x = np.asarray(x, dtype=np.float64)
-    out = state.out
-    cascade(
-        state.pids, state.gains, state.limits, state.constants, x, *x_fsm, *v_fsm, psi_fsm, state.psi_fsm,
-        state.v_d_fsm, hold, *held, out,
-    )
-    (col, lon, lat, ped, thr, state.phi_ref, state.theta_ref, state.v_n, state.v_e, state.v_d,
-     state.omega_c) = out.tolist()
+        state.v_d_fsm = v_d_fsm
+    return held
+
+
+def end_tick(state: AutopilotState, psi_fsm: float, v_d_fsm: float) -> None:
+    """The tick after the cascade: its output into ``state``'s fields; ψ_fsm and v_fsm,d kept
+    for the next tick's feed-forward."""
+    (_, _, _, _, _, state.phi_ref, state.theta_ref, state.v_n, state.v_e, state.v_d,
+     state.omega_c) = state.out.tolist()
     state.psi_fsm = state.psi_ref = psi_fsm
-    state.v_d_fsm = v_fsm[2]
-    if hold == MANUAL:
-        return sticks_man
-    return _new(Sticks, (col, lon, lat, ped, thr))
+    state.v_d_fsm = v_d_fsm
 
 
 def _hand_collective_to_rotor_speed(state: AutopilotState, stuck_col: float) -> None:

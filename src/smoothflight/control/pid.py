@@ -141,6 +141,41 @@ _SIGNATURE = "float64(float64[::1], " + "float64, " * 12 + "boolean, float64, bo
 """One compiled version, whatever numbers the caller passes (ints are converted, not recompiled)."""
 
 
+@njit(cache=True, inline="always")
+def pid_row_update(
+    rows, j, kp, ti, td, kd, u_min, u_max, tt, h, r, y, ff, rate, measured_rate, track, tracking
+):
+    """:func:`pid_update` on row ``j`` of the state rows ``rows`` (an array of PIDs): compiled into
+    its caller, with no array view per call (each view costs two reference counts)."""
+    e = r - y
+    if rows[j, STARTED] == 0.0:
+        rows[j, MEASUREMENT] = y
+        rows[j, KP] = kp
+        rows[j, STARTED] = 1.0
+    elif kp != rows[j, KP]:
+        rows[j, INTEGRAL] += (rows[j, KP] - kp) * e
+        rows[j, KP] = kp
+    if td > 0.0:
+        a_d = td / (td + kd * h)
+        d = a_d * (rows[j, DERIVATIVE] - kp * kd * (h * rate if measured_rate else y - rows[j, MEASUREMENT]))
+    else:
+        d = 0.0
+    rows[j, DERIVATIVE] = d
+    rows[j, MEASUREMENT] = y
+    if tracking:
+        rows[j, INTEGRAL] = track - kp * e - d - ff
+        return u_min if track < u_min else u_max if track > u_max else track
+    v = kp * e + rows[j, INTEGRAL] + d + ff
+    u = u_min if v < u_min else u_max if v > u_max else v
+    if ti != _INF:
+        rows[j, INTEGRAL] += kp * h / ti * e + h / tt * (u - v)
+    else:
+        # No integrator holds a P or PD loop's bias: the offset left by a bumpless change or by
+        # tracking fades with Tt, or it would stay as a steady error for the rest of the flight.
+        rows[j, INTEGRAL] -= h / tt * rows[j, INTEGRAL]
+    return u
+
+
 @njit(_SIGNATURE, cache=True)
 def pid_update(
     s: np.ndarray,
@@ -165,33 +200,10 @@ def pid_update(
     With ``measured_rate`` the derivative is driven by ``rate`` = ẏ_k; with ``tracking`` the
     controller follows ``track`` (bumpless transfer).
     """
-    e = r - y
-    if s[STARTED] == 0.0:
-        s[MEASUREMENT] = y
-        s[KP] = kp
-        s[STARTED] = 1.0
-    elif kp != s[KP]:
-        s[INTEGRAL] += (s[KP] - kp) * e
-        s[KP] = kp
-    if td > 0.0:
-        a_d = td / (td + kd * h)
-        d = a_d * (s[DERIVATIVE] - kp * kd * (h * rate if measured_rate else y - s[MEASUREMENT]))
-    else:
-        d = 0.0
-    s[DERIVATIVE] = d
-    s[MEASUREMENT] = y
-    if tracking:
-        s[INTEGRAL] = track - kp * e - d - ff
-        return u_min if track < u_min else u_max if track > u_max else track
-    v = kp * e + s[INTEGRAL] + d + ff
-    u = u_min if v < u_min else u_max if v > u_max else v
-    if ti != _INF:
-        s[INTEGRAL] += kp * h / ti * e + h / tt * (u - v)
-    else:
-        # No integrator holds a P or PD loop's bias: the offset left by a bumpless change or by
-        # tracking fades with Tt, or it would stay as a steady error for the rest of the flight.
-        s[INTEGRAL] -= h / tt * s[INTEGRAL]
-    return u
+    return pid_row_update(
+        s.reshape((1, STATE_SIZE)), 0, kp, ti, td, kd, u_min, u_max, tt, h, r, y, ff, rate, measured_rate,
+        track, tracking,
+    )
 
 
 def pid_step(

@@ -94,12 +94,14 @@ class SchedulerState:
 def _blend(g0: PidGains, g1: PidGains, h: float) -> PidGains:
     kp0, ti0, td0, kd0 = g0
     kp1, ti1, td1, kd1 = g1
-    return PidGains(
+    # tuple.__new__ skips the named tuple's keyword parsing: this runs per loop every tick of a
+    # transition.
+    return tuple.__new__(PidGains, (
         kp0 + (kp1 - kp0) * h,
         ti0 if ti0 == ti1 else ti0 + (ti1 - ti0) * h,
         td0 + (td1 - td0) * h,
         kd0 + (kd1 - kd0) * h,
-    )
+    ))
 
 
 def schedule_step(table: GainTable, state: SchedulerState, m0: int, h_s: float) -> tuple[PidGains, ...]:

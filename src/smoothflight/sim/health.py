@@ -34,6 +34,7 @@ from smoothflight.plant import state as st
 COL = Sticks._fields.index("col")
 CYCLIC = frozenset({Sticks._fields.index("lon"), Sticks._fields.index("lat")})
 ARMED_MODES = frozenset({int(Mode.TAKEOFF), int(Mode.HOVER), int(Mode.WP_FOLLOW)})
+_X, _Y, _Z, _PHI, _THETA, _OMEGA = st.X, st.Y, st.Z, st.PHI, st.THETA, st.OMEGA
 
 
 @dataclass(frozen=True)
@@ -71,21 +72,29 @@ def health_step(
     out: Outputs,
     offset_m: float,
     omega_nom: float,
-    commanded: Sticks,
-    delivered: Sticks,
+    commanded: Sticks | None,
+    delivered: Sticks | None,
 ) -> str:
-    """One tick: the reason for a safe landing, or "" while the flight is healthy."""
-    if out.m0 not in ARMED_MODES:
+    """One tick: the reason for a safe landing, or "" while the flight is healthy.
+
+    ``commanded`` and ``delivered`` are the autopilot's δ and the servos' positions; None for both
+    when no actuator fault is injected (the servos then follow exactly, nothing to compare)."""
+    x_fsm, y_fsm, z_fsm, _, _, _, _, m0 = out
+    if m0 not in ARMED_MODES:
         return ""
-    dx, dy, dz = seen[st.X] - out.x, seen[st.Y] - out.y, seen[st.Z] + offset_m - out.z
+    # Every tick of the flight runs this: the state's indices are module constants, not lookups.
+    dx, dy, dz = seen[_X] - x_fsm, seen[_Y] - y_fsm, seen[_Z] + offset_m - z_fsm
     distance = math.sqrt(dx * dx + dy * dy + dz * dz)
     if distance > limits.max_distance_m:
         return f"{distance:.1f} m from the reference (limit {limits.max_distance_m:g} m)"
-    tilt = max(abs(seen[st.PHI]), abs(seen[st.THETA]))
+    phi, theta = seen[_PHI], seen[_THETA]
+    tilt = -phi if phi < 0.0 else phi
+    if theta > tilt or -theta > tilt:
+        tilt = -theta if theta < 0.0 else theta
     if tilt > limits.max_tilt_rad:
         return f"tilt {math.degrees(tilt):.1f} deg (limit {math.degrees(limits.max_tilt_rad):g} deg)"
     persistent = state.persistent_ticks
-    ratio = seen[st.OMEGA] / omega_nom
+    ratio = seen[_OMEGA] / omega_nom
     state.rotor_ticks = state.rotor_ticks + 1 if ratio < limits.min_rotor_speed_ratio else 0
     if state.rotor_ticks >= persistent:
         return (f"rotor speed {ratio:.3f} of nominal for {limits.persistence_s:g} s "

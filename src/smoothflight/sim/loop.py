@@ -34,7 +34,7 @@ from enum import StrEnum
 
 import numpy as np
 
-from smoothflight.control.autopilot import AutopilotConfig, AutopilotState, autopilot_step
+from smoothflight.control.autopilot import AutopilotConfig, AutopilotState, begin_tick, cascade, end_tick
 from smoothflight.control.gains import load_config
 from smoothflight.control.manual import StickLog, Sticks, pilot_sticks
 from smoothflight.errors import SmoothflightError
@@ -43,7 +43,7 @@ from smoothflight.fsm import step as fsm_step
 from smoothflight.fsm.rejoin import rejoin_time_bound_s
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
-from smoothflight.plant.integrate import MAX_STEP_S, ON_GROUND, advance_tick
+from smoothflight.plant.integrate import MAX_STEP_S, ON_GROUND
 from smoothflight.plant.trim import MAX_TRIM_SPEED_MPS
 from smoothflight.plant.wind import TurningWind, wind_series
 from smoothflight.sim import faults as flt
@@ -52,10 +52,13 @@ from smoothflight.sim.estimator import EstimatorSettings, start_estimator
 from smoothflight.sim.health import HealthLimits, HealthState, health_step
 from smoothflight.sim.log import WIND_START, FlightLog, empty_table
 from smoothflight.sim.metrics import REFERENCE_OFFSET_KEY
+from smoothflight.sim.tick import NOT_FINITE, OUTSIDE_ENVELOPE, control_and_advance, record_and_advance
 from smoothflight.sim.touchdown import hard_touchdown, touchdown_speeds_mps
 from smoothflight.trajectory.plan import Plan
 
 END_MODE = int(Mode.END)
+_X, _Y, _Z, _PSI, _OMEGA = st.X, st.Y, st.Z, st.PSI, st.OMEGA
+"""The state indices the tick reads for the vehicle's report, as module constants."""
 _new = tuple.__new__
 """Builds a named tuple from a tuple without its keyword-parsing ``__new__`` (twice as fast)."""
 
@@ -312,6 +315,7 @@ def fly(
     gusts = flt.disturbance(faults, rows, ts, settings.seed)
     if gusts is not None:
         wind = wind + gusts
+    wind = np.ascontiguousarray(wind)  # the compiled tick takes its rows as C arrays
     servos, servo_state = flt.actuators(faults, ts), flt.ActuatorState()
     sensor_errors = flt.sensing(faults, rows, settings.seed, ts)
     p_lost = flt.plant_params(faults, p)
@@ -324,9 +328,6 @@ def fly(
     envelope = settings.envelope
     tilt = envelope.max_tilt_rad
     speed_sq, distance_sq = envelope.max_speed_mps**2, envelope.max_distance_m**2
-    width = table.shape[1]
-    buffer = memoryview(table).cast("B")
-    row_format = struct.Struct(f"={WIND_START - 1}d")
     pilot = settings.pilot
 
     fsm = initial_state(plan, settings.fsm)
@@ -336,22 +337,25 @@ def fly(
         settings.estimator, settings.seed, p, ts, settings.fsm.ground_time_s, rows, offset
     )
     ap = AutopilotState(config, out.m0)
+    # The autopilot's arrays are updated in place, never replaced: the tick passes them as locals.
+    pids, gains, limits, constants, ap_out = ap.pids, ap.gains, ap.limits, ap.constants, ap.out
     controls = np.zeros(st.N_CONTROLS)
     controls_buffer = memoryview(controls).cast("B")
     stick_format = struct.Struct(f"={st.THR + 1}d")
     contact = 1
     sticks_man: Sticks | None = None
-    applied: Sticks = config.ground
     end, detail = EndReason.TIME_LIMIT, f"End not reached within the time limit of {limit:.1f} s"
     pacing_samples: list[float] | None = [] if realtime else None
     late_s: list[float] = []
     wall0 = time.perf_counter()
+    fused = servos is None and pacing_samples is None
+    flags = 0
     k = 0
     for k in range(rows):
         # Δ_k as locals: the tick reads it some 25 times, a named-tuple field lookup each.
         x_fsm, y_fsm, z_fsm, vx_fsm, vy_fsm, vz_fsm, psi_fsm, m0 = out
         xs = x.tolist()
-        if not math.isfinite(sum(xs)):
+        if flags & NOT_FINITE:
             bad = [st.STATE_NAMES[j] for j, value in enumerate(xs) if not math.isfinite(value)]
             end, detail = EndReason.NOT_FINITE, f"state not finite at t = {k * ts:.2f} s ({', '.join(bad)})"
             break
@@ -368,52 +372,61 @@ def fly(
         elif pilot is not None:
             sticks_man = pilot_sticks(pilot, k * ts)
         elif sticks_man is None:
-            sticks_man = applied  # the pilot takes over holding the sticks where they were
+            sticks_man = ap.applied()  # the pilot takes over holding the sticks where they were
         if pacing_samples is not None:
             c0 = time.thread_time_ns()
-        applied = autopilot_step(
-            config, ap, (x_fsm, y_fsm, z_fsm - offset), (vx_fsm, vy_fsm, vz_fsm), psi_fsm, m0,
-            x if xc is xs else xc, m_a, sticks_man, health_state.stuck_col,
-        )
-        if pacing_samples is not None:
-            c1 = time.thread_time_ns()
-        delivered = applied if servos is None else flt.actuate(servos, servo_state, applied, k)  # fault point
-        # One struct write of columns 1 … WIND_START − 1 into the preallocated table's buffer: a
-        # fifth of the cost of numpy's item-by-item conversion of a tuple.
-        row_format.pack_into(
-            buffer, (k * width + 1) * 8, m0, m_a, contact, x_fsm, y_fsm, z_fsm, vx_fsm, vy_fsm, vz_fsm,
-            psi_fsm, ap.phi_ref, ap.theta_ref, *xs, *delivered,
-        )
+        held = begin_tick(config, ap, psi_fsm, vz_fsm, m0, m_a, sticks_man, health_state.stuck_col)
+        seen = x if xc is xs else np.asarray(xc, dtype=np.float64)
+        plant_params = p if k < k_lost else p_lost
+        commanded = delivered = None
+        # The cascade, row k, the envelope check and the plant's tick (sim/tick.py): x(t_k+1) is
+        # not read before the next tick, the rest of this one works on xs and xc.
+        if fused:
+            flags = control_and_advance(
+                pids, gains, limits, constants, seen, ap.psi_fsm, ap.v_d_fsm, ap.hold, *held, table, k, m0,
+                m_a, contact, x_fsm, y_fsm, z_fsm, vx_fsm, vy_fsm, vz_fsm, psi_fsm, offset, ap_out, tilt,
+                speed_sq, distance_sq, x, controls, wind, ts, substeps, plant_params,
+            )
+            end_tick(ap, psi_fsm, vz_fsm)
+        else:
+            cascade(
+                pids, gains, limits, constants, seen, x_fsm, y_fsm, z_fsm - offset, vx_fsm, vy_fsm, vz_fsm,
+                psi_fsm, ap.psi_fsm, ap.v_d_fsm, ap.hold, *held, ap_out,
+            )
+            end_tick(ap, psi_fsm, vz_fsm)
+            if pacing_samples is not None:
+                c1 = time.thread_time_ns()
+            if servos is not None:  # fault point: the servos' positions go to the plant
+                commanded = ap.applied()
+                delivered = flt.actuate(servos, servo_state, commanded, k)
+                stick_format.pack_into(controls_buffer, 0, *delivered)
+            flags = record_and_advance(
+                servos is None, table, k, m0, m_a, contact, x_fsm, y_fsm, z_fsm, vx_fsm, vy_fsm, vz_fsm,
+                psi_fsm, offset, ap_out, tilt, speed_sq, distance_sq, x, controls, wind, ts, substeps,
+                plant_params,
+            )
         if m0 == END_MODE and vx_fsm == 0.0 and vy_fsm == 0.0 and vz_fsm == 0.0:
             end, detail = EndReason.END, f"End reached at t = {k * ts:.2f} s"
             break
-        phi, theta = xs[st.PHI], xs[st.THETA]
-        dx, dy, dz = xs[st.X] - x_fsm, xs[st.Y] - y_fsm, xs[st.Z] + offset - z_fsm
-        if (
-            phi > tilt or phi < -tilt or theta > tilt or theta < -tilt
-            or xs[st.U] ** 2 + xs[st.V] ** 2 + xs[st.W] ** 2 > speed_sq
-            or dx * dx + dy * dy + dz * dz > distance_sq
-        ):
+        if flags & OUTSIDE_ENVELOPE:
             reason, text = _envelope_breach(xs, out, offset, envelope)
             end, detail = reason, f"{text} at t = {k * ts:.2f} s"
             break
         if not safe_landing:
             safe_landing = health_step(
-                health, health_state, xc, out, offset, omega_nom, applied, delivered
+                health, health_state, xc, out, offset, omega_nom, commanded, delivered
             )
-            safe_landing_t = k * ts
+            if safe_landing:
+                safe_landing_t = k * ts
         report = _new(VehicleReport, (
-            m_a, xc[st.X], xc[st.Y], xc[st.Z] + offset, ap.v_n, ap.v_e, ap.v_d, xc[st.PSI],
-            xc[st.OMEGA] / omega_nom, contact == 1, height_agl, safe_landing, health_state.cannot_hold,
+            m_a, xc[_X], xc[_Y], xc[_Z] + offset, ap.v_n, ap.v_e, ap.v_d, xc[_PSI], xc[_OMEGA] / omega_nom,
+            contact == 1, height_agl, safe_landing, health_state.cannot_hold,
         ))
         if pacing_samples is not None:
             c2 = time.thread_time_ns()
         fsm, out = fsm_step(fsm, report)
         if pacing_samples is not None:
             pacing_samples.append((c1 - c0 + time.thread_time_ns() - c2) / 1000.0)
-        # The sticks go into the plant's control vector by one struct write, like the log row.
-        stick_format.pack_into(controls_buffer, 0, *delivered)
-        flags = advance_tick(x, controls, wind[k], ts, substeps, p if k < k_lost else p_lost)
         contact = 1 if flags & ON_GROUND else 0
         if pacing_samples is not None:
             late = time.perf_counter() - (wall0 + (k + 1) * ts)
