@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from smoothflight.fsm.curve import advance_distance, advance_u, make_curve, position
+from smoothflight.fsm.curve import advance_distance, advance_packed, advance_u, make_curve, position
 from smoothflight.mission import V_EPSILON
 from smoothflight.trajectory.length import adaptive_lengths
 from smoothflight.trajectory.segment import Segment, SegmentKind, point, speed_norm
@@ -89,3 +89,30 @@ def test_distance_step_on_a_cubic_schedule_matches_the_ode_to_rk4_accuracy():
     rhs = lambda t, y: [np.polyval(v, y[0] / length)]  # noqa: E731
     reference = solve_ivp(rhs, (0.0, TS), [l0], rtol=1e-13, atol=1e-15, method="DOP853").y[0, -1]
     assert advance_distance(c, l0, TS) == pytest.approx(reference, rel=1e-12)
+
+
+def test_the_tick_advance_is_the_distance_step_then_the_arc_length_solve():
+    """``advance_packed`` returns l₁ = advance_distance and u₁ = advance_u(l₁ − l₀), the same numbers."""
+    c = make_curve(segment((1.0, -2.0, 3.0, 0.5), (-0.5, 1.5, 2.0, 1.0), v=(0.0, 0.0, 1.0, 0.5), length=4.0))
+    for l0, u0 in ((0.0, 0.0), (1.2, 0.3), (2.9, 0.71)):
+        l1, u1 = advance_packed(c.packed, l0, u0, 0.7, TS)
+        assert l1 == advance_distance(c, l0, TS)
+        assert u1 == advance_u(c, u0, l1 - l0)
+
+
+@pytest.mark.parametrize(
+    ("l0", "v0", "ends"),
+    [
+        (9.95, 3.0, True),  # the last sample's 3 m/s would carry past l_i, the step (9.99) not
+        (9.95, 2.0, False),
+        (9.97, 0.0, True),  # the step itself reaches l_i (10.01)
+    ],
+)
+def test_the_tick_advance_reports_the_segments_end_as_nan(l0, v0, ends):
+    """§6.4's end test at a constant 2 m/s on a 10 m line: l₀ + T_s v₀ ≥ l_i or l₁ ≥ l_i."""
+    c = make_curve(segment((0.0, 0.0, 10.0, 0.0), (0.0, 0.0, 0.0, 0.0), v=(0.0, 0.0, 0.0, 2.0), length=10.0))
+    l1, u1 = advance_packed(c.packed, l0, l0 / 10.0, v0, TS)
+    assert l1 == pytest.approx(l0 + TS * 2.0, rel=1e-15)
+    assert math.isnan(u1) is ends
+    if not ends:
+        assert u1 == pytest.approx(l1 / 10.0, rel=1e-12)

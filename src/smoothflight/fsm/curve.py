@@ -9,7 +9,7 @@ tick constant and the position within 1e-12 m of the distance l along the curve.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
@@ -73,6 +73,15 @@ class Curve:
     an ordinary segment."""
     ramp_rate: float
     """dp_v/ds (1/s) when p_v is linear in σ (step and ramp schedules), else NaN."""
+    packed: np.ndarray = field(compare=False, repr=False)
+    """The curve's numbers for compiled code, in one array (one argument per call): ``Q4`` … ``Q0``,
+    ``STEP_PANEL``, ``VA`` … ``VD``, ``LENGTH``, ``RAMP_RATE``, ``XA`` … ``ZD``, then the edges from
+    ``EDGES`` on."""
+
+
+(Q4, Q3, Q2, Q1, Q0, STEP_PANEL, VA, VB, VC, VD, LENGTH, RAMP_RATE, XA, XB, XC, XD, YA, YB, YC, YD, ZA, ZB,
+ ZC, ZD, EDGES) = range(25)
+"""Where each number sits in ``Curve.packed``."""
 
 
 def make_curve(segment: Segment) -> Curve:
@@ -85,11 +94,17 @@ def make_curve(segment: Segment) -> Curve:
         q[2] += db * db + 2.0 * da * dc
         q[3] += 2.0 * db * dc
         q[4] += dc * dc
+    step_panel = 1.0 / (STEP_PANELS_PER_PANEL * segment.panels)
+    edges = (0.0, *segment.breaks, 1.0)
+    v = segment.v
+    ramp_rate = v[2] / segment.length if v[0] == 0.0 and v[1] == 0.0 else math.nan
+    packed = np.array(
+        (*q, step_panel, *v, segment.length, ramp_rate, *segment.x, *segment.y, *segment.z, *edges),
+        dtype=np.float64,
+    )
     return Curve(
-        segment, segment.kind, segment.length, *segment.x, *segment.y, *segment.z, *segment.v, *q,
-        1.0 / (STEP_PANELS_PER_PANEL * segment.panels),
-        (0.0, *segment.breaks, 1.0),
-        segment.v[2] / segment.length if segment.v[0] == 0.0 and segment.v[1] == 0.0 else math.nan,
+        segment, segment.kind, segment.length, *segment.x, *segment.y, *segment.z, *v, *q, step_panel, edges,
+        ramp_rate, packed,
     )
 
 
@@ -118,18 +133,21 @@ def tangent(c: Curve, u: float) -> tuple[float, float, float]:
 
 
 @njit(cache=True)
-def _length(q4, q3, q2, q1, q0, step_panel, edges, u0, u1):
-    """∫_{u0}^{u1} |p'| by STEP_RULE, cut at the segment's ``edges`` (where |p'| may vanish and kink)
-    and on equal pieces no wider than ``step_panel`` nor a quarter of the Eq. 3 piece they lie in."""
-    k = 0
-    while k + 1 < len(edges) and edges[k + 1] <= u0:
-        k += 1
+def _length(k, u0, u1):
+    """∫_{u0}^{u1} |p'| by STEP_RULE for the packed curve ``k``, cut at the segment's edges (where
+    |p'| may vanish and kink) and on equal pieces no wider than its step panel nor a quarter of
+    the Eq. 3 piece they lie in."""
+    q4, q3, q2, q1, q0, step_panel = k[Q4], k[Q3], k[Q2], k[Q1], k[Q0], k[STEP_PANEL]
+    edges = k[EDGES:]
+    e = 0
+    while e + 1 < len(edges) and edges[e + 1] <= u0:
+        e += 1
     total = 0.0
     left = u0
     while left < u1:
-        piece_end = edges[k + 1] if k + 1 < len(edges) else 1.0
+        piece_end = edges[e + 1] if e + 1 < len(edges) else 1.0
         right = min(u1, piece_end)
-        width = min(step_panel, (piece_end - edges[k]) / STEP_PANELS_PER_PANEL)
+        width = min(step_panel, (piece_end - edges[e]) / STEP_PANELS_PER_PANEL)
         pieces = max(1, math.ceil((right - left) / width))
         h = (right - left) / pieces
         part = 0.0
@@ -142,15 +160,16 @@ def _length(q4, q3, q2, q1, q0, step_panel, edges, u0, u1):
                     part += weight * math.sqrt(q)
         total += h * part
         left = right
-        k += 1
+        e += 1
     return total
 
 
 @njit(cache=True)
-def _advance_u(q4, q3, q2, q1, q0, step_panel, edges, u0, ds):
-    """:func:`advance_u` on the curve's quartic |p'|², its step panel and its edges."""
+def _advance_u(k, u0, ds):
+    """:func:`advance_u` on the packed curve ``k``."""
     if ds <= 0.0:
         return u0
+    q4, q3, q2, q1, q0 = k[Q4], k[Q3], k[Q2], k[Q1], k[Q0]
     q = (((q4 * u0 + q3) * u0 + q2) * u0 + q1) * u0 + q0
     f0 = math.sqrt(q) if q > 0.0 else 0.0
     low, high = u0, 1.0
@@ -164,7 +183,7 @@ def _advance_u(q4, q3, q2, q1, q0, step_panel, edges, u0, ds):
     settled = NEWTON_SETTLED * ds
     tolerance = ARC_TOLERANCE * (ds + 1.0)
     for _ in range(ARC_ITERATIONS):
-        error = _length(q4, q3, q2, q1, q0, step_panel, edges, u0, u) - ds
+        error = _length(k, u0, u) - ds
         if -tolerance <= error <= tolerance:
             return u
         if error > 0.0:
@@ -183,34 +202,16 @@ def _advance_u(q4, q3, q2, q1, q0, step_panel, edges, u0, ds):
     return u
 
 
-def advance_u(c: Curve, u0: float, ds: float) -> float:
-    """The u > u0 with ∫_{u0}^{u} |p'| = ds: bracketed Newton from a midpoint predictor.
-
-    Only the step is integrated, so the cost does not grow along the segment. Newton stops once
-    a correction is below NEWTON_SETTLED × ds: the corrected u then errs by about the square of
-    that, far below ARC_TOLERANCE, so the position stays at distance l along the curve (issue 2's
-    arc-length rendering, done incrementally). Bisection takes over where |p'| vanishes. The
-    Newton loop is compiled (numba): in Python it was 40 % of the FSM's tick.
-    """
-    return _advance_u(c.q4, c.q3, c.q2, c.q1, c.q0, c.step_panel, c.edges, u0, ds)
-
-
-def advance_distance(c: Curve, l: float, ts: float) -> float:  # noqa: E741 - Γ's l
-    """l(t + T_s) for dl/dt = p_v(l / l_i) ≥ v_ε: exact for a linear p_v, else one classical
-    Runge-Kutta step.
-
-    A linear p_v = v(l) grows as dv/dt = k v with k = dp_v/ds, so l gains v(l) T_s (e^{kT_s} − 1)
-    / (k T_s) (expm1 keeps it exact as k → 0). §6.2's l + T_s p_v(u) is this equation's Euler
-    step; the exact step makes the rendered duration of a segment its Eq. 4 time t_i (Euler lags
-    by about ln(v₁/v_ε)·T_s/2 on a ramp from a hover, docs/fsm.md).
-    """
-    va, vb, vc, vd = c.va, c.vb, c.vc, c.vd
-    inv = 1.0 / c.length
+@njit(cache=True)
+def _distance(k, l, ts):  # noqa: E741 - Γ's l
+    """:func:`advance_distance` on the packed curve ``k``."""
+    va, vb, vc, vd = k[VA], k[VB], k[VC], k[VD]
+    inv = 1.0 / k[LENGTH]
     s = l * inv
     k1 = ((va * s + vb) * s + vc) * s + vd
-    k = c.ramp_rate
-    if k == k and k1 >= V_EPSILON:
-        x = k * ts
+    rate = k[RAMP_RATE]
+    if rate == rate and k1 >= V_EPSILON:
+        x = rate * ts
         return l + k1 * ts * (math.expm1(x) / x) if x != 0.0 else l + k1 * ts
     k1 = k1 if k1 > V_EPSILON else V_EPSILON
     s = (l + 0.5 * ts * k1) * inv
@@ -223,3 +224,43 @@ def advance_distance(c: Curve, l: float, ts: float) -> float:  # noqa: E741 - Γ
     k4 = ((va * s + vb) * s + vc) * s + vd
     k4 = k4 if k4 > V_EPSILON else V_EPSILON
     return l + ts * (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0
+
+
+@njit("UniTuple(float64, 2)(float64[::1], float64, float64, float64, float64)", cache=True)
+def advance_packed(k, l0, u0, v0, ts):
+    """One tick of the exact arc-length render (§6.2, §6.4) on the packed curve ``k``: l₁ by
+    :func:`advance_distance` and u₁ by :func:`advance_u` of the step l₁ − l₀.
+
+    u₁ is NaN when the segment ends in this tick, by the end test l₀ + T_s v₀ ≥ l_i (v₀ the speed
+    of the last sample) or l₁ ≥ l_i: there is no u on this curve to go to.
+    """
+    l1 = _distance(k, l0, ts)
+    length = k[LENGTH]
+    if l0 + ts * v0 >= length or l1 >= length:
+        return l1, math.nan
+    return l1, _advance_u(k, u0, l1 - l0)
+
+
+def advance_u(c: Curve, u0: float, ds: float) -> float:
+    """The u > u0 with ∫_{u0}^{u} |p'| = ds: bracketed Newton from a midpoint predictor.
+
+    Only the step is integrated, so the cost does not grow along the segment. Newton stops once
+    a correction is below NEWTON_SETTLED × ds: the corrected u then errs by about the square of
+    that, far below ARC_TOLERANCE, so the position stays at distance l along the curve (issue 2's
+    arc-length rendering, done incrementally). Bisection takes over where |p'| vanishes. The
+    Newton loop is compiled (numba): in Python it was 40 % of the FSM's tick.
+    """
+    return _advance_u(c.packed, u0, ds)
+
+
+def advance_distance(c: Curve, l: float, ts: float) -> float:  # noqa: E741 - Γ's l
+    """l(t + T_s) for dl/dt = p_v(l / l_i) ≥ v_ε: exact for a linear p_v, else one classical
+    Runge-Kutta step.
+
+    A linear p_v = v(l) grows as dv/dt = k v with k = dp_v/ds, so l gains v(l) T_s (e^{kT_s} − 1)
+    / (k T_s) (expm1 keeps it exact as k → 0). §6.2's l + T_s p_v(u) is this equation's Euler
+    step; the exact step makes the rendered duration of a segment its Eq. 4 time t_i (Euler lags
+    by about ln(v₁/v_ε)·T_s/2 on a ramp from a hover, docs/fsm.md).
+    """
+    return _distance(c.packed, l, ts)
+

@@ -4,13 +4,19 @@ from __future__ import annotations
 
 import math
 
+from numba import njit
+
 from smoothflight.trajectory.plan import Plan
 from smoothflight.trajectory.segment import SegmentKind, horner_derivative, point
 
 DEGENERATE_M = 1e-9
 """A horizontal displacement (or tangent) shorter than this has no direction."""
 
+# wrap and rate_limited are compiled (one signature each, no fastmath): the FSM's compiled
+# segment tick (fsm/segment_tick.py) turns the heading with them; Python calls them too.
 
+
+@njit("float64(float64)", cache=True)
 def wrap(angle: float) -> float:
     """``angle`` in [−π, π]."""
     if -math.pi <= angle <= math.pi:
@@ -18,6 +24,7 @@ def wrap(angle: float) -> float:
     return math.atan2(math.sin(angle), math.cos(angle))
 
 
+@njit("float64(float64, float64, float64)", cache=True)
 def rate_limited(previous: float, desired: float, max_step: float) -> float:
     """Turn from ``previous`` towards ``desired`` the short way, by at most ``max_step`` (rad)."""
     delta = wrap(desired - previous)

@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import math
 
-from smoothflight.fsm.curve import Curve, advance_distance, advance_u, make_curve, position, speed, tangent
-from smoothflight.fsm.heading import DEGENERATE_M, rate_limited, wrap
+from smoothflight.fsm.curve import Curve, make_curve, position, speed, tangent
+from smoothflight.fsm.heading import wrap
 from smoothflight.fsm.modes import Mode
 from smoothflight.fsm.rejoin import rejoin_segment
+from smoothflight.fsm.segment_tick import segment_tick, velocity_heading
 from smoothflight.fsm.signals import Event, Outputs, VehicleReport
 from smoothflight.fsm.state import FsmState
-from smoothflight.mission import V_EPSILON
 from smoothflight.trajectory.segment import SegmentKind
 
 _new = tuple.__new__
@@ -147,38 +147,14 @@ def _enter_segment(
 def _velocity_heading(
     state: FsmState, mode: Mode, dx: float, dy: float, dz: float, tx: float, ty: float, tz: float, v: float
 ) -> tuple[float, float, float, float]:
-    """v_fsm along the step (the tangent where the step is degenerate) and the heading reference.
-
-    §6.4: ψ_flw = atan2(Δy, Δx) of the step, v_flw = p_v (cos ψ_flw, sin ψ_flw, 0), extended to
-    3-D as p_v times the unit step (the same where z is constant). Takeoff and WP_land keep ψ
-    (§6.2), and ψ never turns faster than the yaw-rate limit.
-    """
-    size = math.sqrt(dx * dx + dy * dy + dz * dz)
-    if size <= DEGENERATE_M:
-        dx, dy, dz = tx, ty, tz
-        size = math.sqrt(dx * dx + dy * dy + dz * dz)
-    if size > 0.0:
-        scale = v / size
-        vx, vy, vz = dx * scale, dy * scale, dz * scale
-    else:
-        vx = vy = vz = 0.0
-    psi = state.psi
-    if mode is _WP_FOLLOW:
-        if dx * dx + dy * dy > DEGENERATE_M * DEGENERATE_M:
-            psi = rate_limited(psi, math.atan2(dy, dx), state.machine.yaw_step)
-        elif tx * tx + ty * ty > DEGENERATE_M * DEGENERATE_M:
-            psi = rate_limited(psi, math.atan2(ty, tx), state.machine.yaw_step)
-    return vx, vy, vz, psi
+    """v_fsm and ψ for a step (``fsm.segment_tick.velocity_heading``) in ``mode`` from ``state``'s ψ."""
+    return velocity_heading(dx, dy, dz, tx, ty, tz, v, state.psi, mode is _WP_FOLLOW, state.machine.yaw_step)
 
 
 def _segment(state: FsmState, report: VehicleReport) -> tuple[FsmState, Outputs]:
-    """δ_int and λ of Takeoff (§6.2), WP_follow (§6.4) and WP_land: advance l, then u, then p_xi(u).
-
-    ARC_LENGTH: l advances by the exact distance of one T_s at p_v and u solves s(u) = l; the
-    output speed is p_v at the new l. PAPER: l ← l + T_s p_vi(u), u = l / l_i and the output
-    speed is p_vi(u) at the old u, as λ(WP_follow) writes it. This is the hot path: it is written
-    out inline, on plain floats (docs/fsm.md gives its cost).
-    """
+    """δ_int and λ of Takeoff (§6.2), WP_follow (§6.4) and WP_land: advance l, then u, then p_xi(u)
+    (``fsm.segment_tick``, compiled: the hot path, docs/fsm.md gives its cost); the landing's
+    touchdown and height guards and the end test's transitions are here."""
     machine = state.machine
     mode = state.mode
     if mode is _WP_LAND:
@@ -188,51 +164,12 @@ def _segment(state: FsmState, report: VehicleReport) -> tuple[FsmState, Outputs]
         if height <= machine.config.descent_start_height_m:
             return _descend(state, state.v, 1, _logged(state, _DESCENT, f"height {height:.2f} m"))
     c = state.curve
-    length = c.length
-    l0 = state.l
-    ts = machine.ts
-    if machine.exact:
-        l1 = advance_distance(c, l0, ts)
-        if l0 + ts * state.v >= length or l1 >= length:
-            return _segment_end(state)
-        u = advance_u(c, state.u, l1 - l0)
-        sigma = l1 / length
-        v = ((c.va * sigma + c.vb) * sigma + c.vc) * sigma + c.vd
-    else:
-        sigma = l0 / length
-        v = ((c.va * sigma + c.vb) * sigma + c.vc) * sigma + c.vd
-        v = v if v > V_EPSILON else V_EPSILON
-        l1 = l0 + ts * v
-        if l0 + ts * state.v >= length or l1 >= length:
-            return _segment_end(state)
-        u = l1 / length
-    if v < V_EPSILON:
-        v = V_EPSILON
-    x = ((c.xa * u + c.xb) * u + c.xc) * u + c.xd
-    y = ((c.ya * u + c.yb) * u + c.yc) * u + c.yd
-    z = ((c.za * u + c.zb) * u + c.zc) * u + c.zd
-    dx, dy, dz = x - state.x, y - state.y, z - state.z
-    size = math.sqrt(dx * dx + dy * dy + dz * dz)
-    psi = state.psi
-    level = dx * dx + dy * dy > DEGENERATE_M * DEGENERATE_M
-    if size > DEGENERATE_M and (level or mode is not _WP_FOLLOW):
-        scale = v / size
-        vx, vy, vz = dx * scale, dy * scale, dz * scale
-        if mode is _WP_FOLLOW:
-            delta = math.atan2(dy, dx) - psi
-            if delta > math.pi:
-                delta -= 2.0 * math.pi
-            elif delta < -math.pi:
-                delta += 2.0 * math.pi
-            limit = machine.yaw_step
-            psi += limit if delta > limit else -limit if delta < -limit else delta
-            if psi > math.pi:
-                psi -= 2.0 * math.pi
-            elif psi < -math.pi:
-                psi += 2.0 * math.pi
-    else:
-        tx, ty, tz = tangent(c, u)
-        vx, vy, vz, psi = _velocity_heading(state, mode, dx, dy, dz, tx, ty, tz, v)
+    l1, u, v, x, y, z, vx, vy, vz, psi = segment_tick(
+        c.packed, state.l, state.u, state.v, state.x, state.y, state.z, state.psi, machine.ts, machine.exact,
+        mode is _WP_FOLLOW, machine.yaw_step,
+    )
+    if u != u:
+        return _segment_end(state)
     new = _new(
         FsmState,
         (
