@@ -17,10 +17,14 @@ from smoothflight.fsm.rejoin import rejoin_segment
 from smoothflight.fsm.segment_tick import segment_tick, velocity_heading
 from smoothflight.fsm.signals import Event, Outputs, VehicleReport
 from smoothflight.fsm.state import FsmState
+from smoothflight.native import entry
 from smoothflight.trajectory.segment import SegmentKind
 
 _new = tuple.__new__
 """Builds a NamedTuple from a tuple without its Python-level __new__: half the cost per tick."""
+
+_segment_tick = entry(segment_tick)
+"""Called without numba's type dispatch (``smoothflight.native``): ≈ 0.5 µs of the tick."""
 
 _CODES = tuple(int(mode) for mode in Mode)
 """m₀ of each mode as a plain int."""
@@ -164,7 +168,7 @@ def _segment(state: FsmState, report: VehicleReport) -> tuple[FsmState, Outputs]
         if height <= machine.config.descent_start_height_m:
             return _descend(state, state.v, 1, _logged(state, _DESCENT, f"height {height:.2f} m"))
     c = state.curve
-    l1, u, v, x, y, z, vx, vy, vz, psi = segment_tick(
+    l1, u, v, x, y, z, vx, vy, vz, psi = _segment_tick(
         c.packed, state.l, state.u, state.v, state.x, state.y, state.z, state.psi, machine.ts, machine.exact,
         mode is _WP_FOLLOW, machine.yaw_step,
     )

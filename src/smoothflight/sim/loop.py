@@ -41,6 +41,7 @@ from smoothflight.errors import SmoothflightError
 from smoothflight.fsm import Event, FsmConfig, Mode, VehicleReport, initial_state
 from smoothflight.fsm import step as fsm_step
 from smoothflight.fsm.rejoin import rejoin_time_bound_s
+from smoothflight.native import entry
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
 from smoothflight.plant.integrate import MAX_STEP_S, ON_GROUND
@@ -57,6 +58,11 @@ from smoothflight.sim.touchdown import hard_touchdown, touchdown_speeds_mps
 from smoothflight.trajectory.plan import Plan
 
 END_MODE = int(Mode.END)
+_cascade, _control_and_advance, _record_and_advance = (
+    entry(cascade), entry(control_and_advance), entry(record_and_advance)
+)
+"""The tick's compiled calls without numba's type dispatch (``smoothflight.native``): the loop
+builds every array it passes (float64, C order)."""
 _X, _Y, _Z, _PSI, _OMEGA = st.X, st.Y, st.Z, st.PSI, st.OMEGA
 """The state indices the tick reads for the vehicle's report, as module constants."""
 _new = tuple.__new__
@@ -315,7 +321,7 @@ def fly(
     gusts = flt.disturbance(faults, rows, ts, settings.seed)
     if gusts is not None:
         wind = wind + gusts
-    wind = np.ascontiguousarray(wind)  # the compiled tick takes its rows as C arrays
+    wind = np.ascontiguousarray(wind, dtype=np.float64)  # the compiled tick's argument types
     servos, servo_state = flt.actuators(faults, ts), flt.ActuatorState()
     sensor_errors = flt.sensing(faults, rows, settings.seed, ts)
     p_lost = flt.plant_params(faults, p)
@@ -382,14 +388,14 @@ def fly(
         # The cascade, row k, the envelope check and the plant's tick (sim/tick.py): x(t_k+1) is
         # not read before the next tick, the rest of this one works on xs and xc.
         if fused:
-            flags = control_and_advance(
+            flags = _control_and_advance(
                 pids, gains, limits, constants, seen, ap.psi_fsm, ap.v_d_fsm, ap.hold, *held, table, k, m0,
                 m_a, contact, x_fsm, y_fsm, z_fsm, vx_fsm, vy_fsm, vz_fsm, psi_fsm, offset, ap_out, tilt,
                 speed_sq, distance_sq, x, controls, wind, ts, substeps, plant_params,
             )
             end_tick(ap, psi_fsm, vz_fsm)
         else:
-            cascade(
+            _cascade(
                 pids, gains, limits, constants, seen, x_fsm, y_fsm, z_fsm - offset, vx_fsm, vy_fsm, vz_fsm,
                 psi_fsm, ap.psi_fsm, ap.v_d_fsm, ap.hold, *held, ap_out,
             )
@@ -400,7 +406,7 @@ def fly(
                 commanded = ap.applied()
                 delivered = flt.actuate(servos, servo_state, commanded, k)
                 stick_format.pack_into(controls_buffer, 0, *delivered)
-            flags = record_and_advance(
+            flags = _record_and_advance(
                 servos is None, table, k, m0, m_a, contact, x_fsm, y_fsm, z_fsm, vx_fsm, vy_fsm, vz_fsm,
                 psi_fsm, offset, ap_out, tilt, speed_sq, distance_sq, x, controls, wind, ts, substeps,
                 plant_params,
