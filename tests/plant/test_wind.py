@@ -50,6 +50,30 @@ def test_turning_wind_keeps_its_speed_and_turns_smoothly():
     assert np.max(np.abs(np.diff(rate))) < 6 * 0.1 * math.sqrt(2 * dt / 10.0)
 
 
+@pytest.mark.parametrize("seed", [0, 5])
+def test_turning_wind_is_the_turn_rate_recursion_step_by_step(seed):
+    """The model written out as a loop over ticks (the same draws: the direction, then the noise):
+    rate_0 = σ n_0, rate_k = a rate_(k−1) + σ √(1 − a²) n_k, χ_k = χ_(k−1) + rate_(k−1) dt."""
+    model, dt, n = TurningWind(speed_mps=1.5), 0.02, 700
+    rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed).spawn(1)[0]))
+    chi = float(rng.uniform(0.0, 2.0 * math.pi))
+    noise = rng.standard_normal(n)
+    decay = math.exp(-dt / model.turn_rate_tau_s)
+    drive = model.turn_rate_std_rad_s * math.sqrt(1.0 - decay * decay)
+    rate = model.turn_rate_std_rad_s * noise[0]
+    directions = []
+    for k in range(n):
+        if k:
+            chi += rate * dt
+            rate = decay * rate + drive * noise[k]
+        directions.append(chi)
+    series = wind_series(model, (n - 1) * dt, dt, seed).ned_mps
+    # The direction, bit for bit; cos and sin are numpy's in both.
+    assert series[:, 0].tolist() == (1.5 * np.cos(directions)).tolist()
+    assert series[:, 1].tolist() == (1.5 * np.sin(directions)).tolist()
+    assert not series[:, 2].any()
+
+
 def test_turning_wind_initial_direction_can_be_fixed():
     wind = wind_series(TurningWind(initial_direction_rad=math.pi / 2), 1.0, 0.02, 3).ned_mps
     np.testing.assert_allclose(wind[0], [0.0, 1.0, 0.0], atol=1e-15)
