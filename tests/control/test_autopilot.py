@@ -5,6 +5,7 @@ from __future__ import annotations
 import itertools
 import math
 
+import numpy as np
 import pytest
 
 from smoothflight.control.autopilot import (
@@ -219,3 +220,27 @@ def test_the_sticks_applied_are_the_ground_sticks_before_the_first_tick_then_the
     out = step(config, ap, vehicle(config, x=0.5), psi=0.1)
     assert ap.applied() == out
     assert out != tuple(config.trim.sticks)
+
+
+def test_a_reference_reset_tick_holds_the_sticks_last_applied_and_the_next_tick_continues(config):
+    """``begin_tick(reset=True)``: the FSM has put its reference on the vehicle. That tick every loop
+    tracks the sticks last applied (the output is exactly them); the next tick, same state and
+    reference, moves no input by more than the tracking leaves (the outer loops' offsets fade)."""
+    from smoothflight.control.autopilot import begin_tick, cascade, end_tick
+
+    ap = AutopilotState(config, FOLLOW)
+    here = vehicle(config, x=2.0, y=-1.0, u=1.0)
+    for _ in range(20):  # flying towards a reference 3 m ahead
+        before = step(config, ap, here, x_fsm=(5.0, -1.0, -10.0), v_fsm=(1.0, 0.0, 0.0), m0=FOLLOW)
+    x = np.asarray(here)
+    outputs = []
+    for reset in (True, False):
+        held = begin_tick(config, ap, 0.0, 0.0, FOLLOW, 1, None, None, reset)
+        cascade(
+            ap.pids, ap.gains, ap.limits, ap.constants, x, 2.0, -1.0, -10.0, 1.0, 0.0, 0.0, 0.0, ap.psi_fsm,
+            ap.v_d_fsm, ap.hold, *held, ap.out,
+        )
+        end_tick(ap, 0.0, 0.0)
+        outputs.append(ap.applied())
+    assert outputs[0] == before
+    assert max(abs(a - b) for a, b in zip(outputs[1], before, strict=True)) < 2e-3

@@ -211,6 +211,20 @@ def test_power_loss_below_hover_power_ends_in_the_safe_landing_the_monitor_comma
     assert touchdown_speeds_mps(log)[0] <= MAX_SINK_MPS
 
 
+def test_the_safe_landings_reference_reset_moves_no_input():
+    """The Hover of a safe landing starts where the vehicle is: its first tick, tracked by every
+    loop, and the next ones move no input by more than 0.005 (untracked, the vanished outer-loop
+    errors stepped δ_col and δ_lat by ≈ 0.04 here); 0.005 is a quarter of a working servo's 0.02 of
+    the monitor, and above the hover's own tick-to-tick change before the power loss."""
+    log = hop_flight(Faults(power_loss=PowerLoss(HOVER_START_S, 0.4))).log
+    k = round(log.meta["safe_landing"]["t_s"] / TS)
+    sticks = np.column_stack([log[c] for c in ("d_col", "d_lon", "d_lat", "d_ped")])
+    steps = np.abs(np.diff(sticks, axis=0))
+    assert steps[k - 1 : k + 5].max() < 0.005
+    before = round(HOVER_START_S / TS)
+    assert steps[before - 100 : before].max() < 0.005
+
+
 def test_a_stuck_lateral_servo_is_logged_as_held_and_lands_at_once_without_the_hold():
     flight = hop_flight(Faults(stuck=(StuckActuator("lat", HOVER_START_S),)))
     log = flight.log

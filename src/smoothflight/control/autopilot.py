@@ -320,16 +320,29 @@ def begin_tick(
     m_a: int,
     sticks_man: Sticks | None,
     stuck_col: float | None,
+    reset: bool = False,
 ) -> Sticks:
     """The tick before the cascade: the gains scheduled for ``m0``, the hold mode chosen (left in
     ``state.hold``); returns the sticks the cascade holds (the pilot's, the ground's, or the
-    ground's with the stuck collective)."""
+    ground's with the stuck collective).
+
+    ``reset``: the FSM has just put its reference where the vehicle is (a safe landing's Hover).
+    For this tick every loop tracks the sticks last applied, as after the pilot's sticks, and the
+    reference's jump feeds no heading rate or climb acceleration forward: the outer loops' errors
+    vanish at once, and without this they stepped the collective and the lateral cyclic by ≈ 0.04
+    (a power-loss landing) and, through the climb-acceleration feed-forward, the throttle by 0.15
+    (a stuck collective's switch to rotor speed).
+    """
     gains = schedule_step(config.table, state.schedule, m0, config.h_s)
     if gains is not state.gains_source:
         state.gains_source = gains
         _write_gains(state, gains)
+    if reset:
+        state.psi_fsm, state.v_d_fsm = psi_fsm, v_d_fsm
     if m_a == 0:
         hold, held = MANUAL, sticks_man
+    elif reset:
+        hold, held = MANUAL, state.applied()
     elif m0 in GROUND_MODES:
         hold, held = GROUND_HOLD, config.ground
     elif stuck_col is not None:

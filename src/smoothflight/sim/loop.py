@@ -58,6 +58,7 @@ from smoothflight.sim.touchdown import hard_touchdown, touchdown_speeds_mps
 from smoothflight.trajectory.plan import Plan
 
 END_MODE = int(Mode.END)
+HOVER_MODE = int(Mode.HOVER)
 _cascade, _control_and_advance, _record_and_advance = (
     entry(cascade), entry(control_and_advance), entry(record_and_advance)
 )
@@ -356,6 +357,7 @@ def fly(
     wall0 = time.perf_counter()
     fused = servos is None and pacing_samples is None
     flags = 0
+    reset = False
     k = 0
     for k in range(rows):
         # Δ_k as locals: the tick reads it some 25 times, a named-tuple field lookup each.
@@ -381,7 +383,7 @@ def fly(
             sticks_man = ap.applied()  # the pilot takes over holding the sticks where they were
         if pacing_samples is not None:
             c0 = time.thread_time_ns()
-        held = begin_tick(config, ap, psi_fsm, vz_fsm, m0, m_a, sticks_man, health_state.stuck_col)
+        held = begin_tick(config, ap, psi_fsm, vz_fsm, m0, m_a, sticks_man, health_state.stuck_col, reset)
         seen = x if xc is xs else np.asarray(xc, dtype=np.float64)
         plant_params = p if k < k_lost else p_lost
         commanded = delivered = None
@@ -430,7 +432,10 @@ def fly(
         ))
         if pacing_samples is not None:
             c2 = time.thread_time_ns()
+        aborted = fsm.aborted
         fsm, out = fsm_step(fsm, report)
+        # A safe landing's Hover starts where the vehicle is: the autopilot tracks for a tick.
+        reset = fsm.aborted and not aborted and out.m0 == HOVER_MODE
         if pacing_samples is not None:
             pacing_samples.append((c1 - c0 + time.thread_time_ns() - c2) / 1000.0)
         contact = 1 if flags & ON_GROUND else 0
