@@ -64,12 +64,19 @@ def test_bad_file_names_the_item_and_rule(tmp_path, shipped, edit, item, rule):
 
 
 def test_unreadable_and_invalid_yaml(tmp_path):
-    with pytest.raises(ControlError, match="cannot be read"):
+    with pytest.raises(ControlError, match="no such file"):
         load_config(tmp_path / "missing.yaml")
     bad = tmp_path / "bad.yaml"
     bad.write_text("sets: [unclosed")
     with pytest.raises(ControlError, match="not valid YAML"):
         load_config(bad)
+    bad.write_bytes(b"h_s: 0.02\n\xff\xfe\n")
+    with pytest.raises(ControlError, match="not UTF-8 text"):
+        load_config(bad)
+    bad.write_text("h_s: 0.02\nh_s: 0.01\n")
+    with pytest.raises(ControlError, match="duplicate key 'h_s'") as info:
+        load_config(bad)
+    assert str(info.value) == f"{bad}: line 2: not valid YAML: duplicate key 'h_s'"
 
 
 @pytest.fixture(scope="module")

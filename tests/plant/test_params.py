@@ -80,8 +80,14 @@ def test_bad_values_are_refused_with_the_rule(tmp_path, replacement, rule):
 
 
 def test_unreadable_and_malformed_files(tmp_path):
-    with pytest.raises(PlantError, match="cannot read file"):
+    with pytest.raises(PlantError, match="no such file"):
         prm.load_params(tmp_path / "absent.yaml")
+    undecodable = tmp_path / "latin1.yaml"
+    undecodable.write_bytes(b"mass_full_kg:\n  value: 8.2\n  source: Gavrilets \xe9\n")
+    with pytest.raises(PlantError, match="not UTF-8 text"):
+        prm.load_params(undecodable)
+    with pytest.raises(PlantError, match="line 2: not valid YAML: duplicate key 'a'"):
+        prm.load_params(_write(tmp_path, "a: {value: 1, source: x}\na: {value: 2, source: y}\n"))
     with pytest.raises(PlantError, match="not valid YAML"):
         prm.load_params(_write(tmp_path, "a: [1, 2"))
     with pytest.raises(PlantError, match="must be a mapping"):

@@ -66,11 +66,14 @@ def test_broken_rules_name_file_item_and_rule(tmp_path, edit, item, words):
 
 
 def test_unreadable_and_invalid_files(tmp_path):
-    with pytest.raises(ParameterFileError, match="cannot read"):
+    with pytest.raises(ParameterFileError, match="no such file"):
         load_sensor_params(tmp_path / "absent.yaml")
     bad = tmp_path / "bad.yaml"
     bad.write_text("imu: [1, 2\n", encoding="utf-8")
     with pytest.raises(ParameterFileError, match="not valid YAML"):
+        load_sensor_params(bad)
+    bad.write_text("imu:\n  rate_hz: 100\nimu:\n  rate_hz: 50\n", encoding="utf-8")
+    with pytest.raises(ParameterFileError, match="line 3: not valid YAML: duplicate key 'imu'"):
         load_sensor_params(bad)
     listed = tmp_path / "list.yaml"
     listed.write_text("- 1\n", encoding="utf-8")

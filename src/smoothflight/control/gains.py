@@ -11,16 +11,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from importlib import resources
 from pathlib import Path
 from typing import Any
-
-import yaml
 
 from smoothflight.control.autopilot import LOOPS, AutopilotConfig, RotorSpeedClimb, Trim
 from smoothflight.control.manual import Sticks
 from smoothflight.control.pid import ControlError, PidGains, PidLimits, check_gains, check_limits
 from smoothflight.control.schedule import MODE_NAMES, GainTable
+from smoothflight.user_files import read_parameter_file
 
 GAINS_FILE = "gains.yaml"
 ROTOR_SPEED_FILE = "rotor_speed.yaml"
@@ -145,26 +143,12 @@ def config_from_dict(data: Any, source: str, rotor_speed: Any, rotor_speed_sourc
     )
 
 
-def _read(path: str | Path | None, packaged: str) -> tuple[Any, str]:
-    """The parsed YAML of the file at ``path`` (None: the packaged ``data/<packaged>``) and its name."""
-    if path is None:
-        text = resources.files("smoothflight").joinpath("data", packaged).read_text(encoding="utf-8")
-        source = packaged
-    else:
-        source = str(path)
-        try:
-            text = Path(path).read_text(encoding="utf-8")
-        except OSError as error:
-            raise ControlError(source, f"cannot be read ({error.strerror})") from None
-    try:
-        return yaml.safe_load(text), source
-    except yaml.YAMLError as error:
-        raise ControlError(source, f"is not valid YAML ({str(error).splitlines()[0]})") from None
-
-
 def load_config(
     path: str | Path | None = None, rotor_speed_path: str | Path | None = None
 ) -> AutopilotConfig:
     """The packaged ``data/gains.yaml`` and ``data/rotor_speed.yaml`` (or the files at ``path`` and
     ``rotor_speed_path``) as an AutopilotConfig."""
-    return config_from_dict(*_read(path, GAINS_FILE), *_read(rotor_speed_path, ROTOR_SPEED_FILE))
+    return config_from_dict(
+        *read_parameter_file(path, GAINS_FILE, ControlError),
+        *read_parameter_file(rotor_speed_path, ROTOR_SPEED_FILE, ControlError),
+    )

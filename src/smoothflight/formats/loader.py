@@ -7,6 +7,7 @@ from pathlib import Path
 from smoothflight.errors import MissionError
 from smoothflight.formats.mavlink import ImportedMission
 from smoothflight.mission import Mission, check_turns
+from smoothflight.user_files import read_user_text
 
 MAX_FILE_BYTES = 16 * 1024 * 1024
 """Mission files are small; anything larger is refused before it is read whole."""
@@ -14,37 +15,7 @@ MAX_FILE_BYTES = 16 * 1024 * 1024
 
 def read_text(path: str | Path) -> str:
     """The file's text as UTF-8 (a BOM is allowed), refusing missing, huge or undecodable files."""
-    source = str(path)
-    file = Path(path)
-    try:
-        size = file.stat().st_size
-    except FileNotFoundError:
-        raise MissionError(source, "no such file") from None
-    except OSError as error:
-        raise MissionError(source, f"cannot read: {error.strerror}") from None
-    if file.is_dir():
-        raise MissionError(source, "is a directory, not a mission file")
-    if size > MAX_FILE_BYTES:
-        raise MissionError(
-            source, f"file is {size} bytes; mission files are limited to {MAX_FILE_BYTES} bytes"
-        )
-    try:
-        with file.open("rb") as handle:
-            data = handle.read(MAX_FILE_BYTES + 1)
-    except OSError as error:
-        raise MissionError(source, f"cannot read: {error.strerror}") from None
-    if len(data) > MAX_FILE_BYTES:
-        # A pipe, a device or a file still growing: its size was not known before reading.
-        raise MissionError(source, f"more than {MAX_FILE_BYTES} bytes; mission files are limited to that")
-    try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError as error:
-        raise MissionError(
-            source, f"not UTF-8 text (byte {error.start}: {data[error.start]:#04x})"
-        ) from None
-    if "\x00" in text:
-        raise MissionError(source, "contains NUL bytes: not a text mission file")
-    return text
+    return read_user_text(path, MissionError, "mission file", MAX_FILE_BYTES)
 
 
 def import_mission(path: str | Path, strict: bool = False) -> ImportedMission:

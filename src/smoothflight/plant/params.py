@@ -11,14 +11,13 @@ import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from smoothflight.plant.errors import PlantError
 from smoothflight.plant.rotor import inflow_bound
+from smoothflight.user_files import read_parameter_file
 
 
 @dataclass(frozen=True)
@@ -112,7 +111,7 @@ NON_NEGATIVE = frozenset(
 )
 """Fields that may be zero (a vacuum test sets ρ = 0, a bare fuselage sets an area to 0)."""
 
-DEFAULT_SOURCE = "smoothflight/data/xcell.yaml"
+PACKAGED_FILE = "xcell.yaml"
 
 
 def _check_values(values: Mapping[str, float], source: str) -> None:
@@ -137,19 +136,7 @@ def _check_values(values: Mapping[str, float], source: str) -> None:
 
 def load_params(path: str | Path | None = None) -> XCellParams:
     """Read a parameter file (default: the packaged X-Cell file); every field must be present."""
-    if path is None:
-        source = DEFAULT_SOURCE
-        text = resources.files("smoothflight").joinpath("data/xcell.yaml").read_text(encoding="utf-8")
-    else:
-        source = str(path)
-        try:
-            text = Path(path).read_text(encoding="utf-8")
-        except OSError as error:
-            raise PlantError(source, f"cannot read file ({error.strerror})") from None
-    try:
-        document = yaml.safe_load(text)
-    except yaml.YAMLError as error:
-        raise PlantError(source, f"not valid YAML ({type(error).__name__})") from None
+    document, source = read_parameter_file(path, PACKAGED_FILE, PlantError)
     if not isinstance(document, dict):
         raise PlantError(source, "must be a mapping of parameter name to {value, source}")
     values: dict[str, float] = {}

@@ -9,13 +9,11 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, fields
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from smoothflight.errors import RuleError
+from smoothflight.user_files import read_parameter_file
 
 RATIO_TOLERANCE = 1e-9
 """How close ``rate_imu / rate`` and ``latency * rate_imu`` must be to whole numbers."""
@@ -159,23 +157,7 @@ def read_section(source: str, name: str, data: Any, cls: type, positive: tuple[s
 
 def read_yaml_mapping(path: str | Path | None, default_name: str) -> tuple[str, Mapping]:
     """The top-level mapping of a YAML parameter file (the packaged ``default_name`` if no path)."""
-    if path is None:
-        source = f"smoothflight/data/{default_name}"
-        text = resources.files("smoothflight").joinpath("data", default_name).read_text(encoding="utf-8")
-    else:
-        source = str(path)
-        try:
-            text = Path(path).read_text(encoding="utf-8")
-        except OSError as error:
-            raise ParameterFileError(source, f"cannot read: {error.strerror}") from None
-        except UnicodeDecodeError:
-            raise ParameterFileError(source, "not UTF-8 text") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as error:
-        mark = getattr(error, "problem_mark", None)
-        where = f"line {mark.line + 1}" if mark is not None else None
-        raise ParameterFileError(source, "not valid YAML", where) from None
+    data, source = read_parameter_file(path, default_name, ParameterFileError)
     if not isinstance(data, Mapping):
         raise ParameterFileError(source, "must be a mapping of sections")
     return source, data
