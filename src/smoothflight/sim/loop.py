@@ -4,12 +4,20 @@ One tick k (t_k = k T_s):
 
 1. read the plant state x(t_k) (true state, as the paper's tests: no estimator; with
    ``SimSettings.estimator`` the FSM and the autopilot get the EKF's x̂ instead, sim/estimator.py);
-2. the autopilot turns the FSM output in force, Δ_k, and x(t_k) into δ_k (or passes the scripted
-   pilot's sticks when m_a = 0);
-3. log row k;
+2. the autopilot schedules its gains and chooses its hold mode (Python), then, in one compiled
+   call (sim/tick.py), its cascade turns the FSM output in force, Δ_k, and x(t_k) into δ_k (or
+   passes the scripted pilot's sticks when m_a = 0), log row k is written, x(t_k) is checked
+   against the :class:`Envelope`, and the plant integrates δ_k and the wind over [t_k, t_k+1) in
+   ``substeps`` RK4 steps, in place;
+3. the End test and the envelope's verdict on x(t_k), then the health monitor (sim/health.py);
 4. the FSM steps on the vehicle's report of x(t_k) and emits Δ_(k+1): λ of the state it enters,
-   the reference for the next sample (§6.2: x_fsm = p_xi(u_new), one sample ahead);
-5. the plant integrates δ_k and the wind over [t_k, t_k+1) in ``substeps`` RK4 steps.
+   the reference for the next sample (§6.2: x_fsm = p_xi(u_new), one sample ahead).
+
+Nothing after step 2 reads the plant's x(t_k+1): the report, the monitor and the envelope's
+message use x(t_k) as read in step 1, so the order is the paper's (Fig. 2: the plant runs on
+δ_k while the FSM computes the next reference). With actuator faults (or paced at wall-clock
+time, so that the cascade is timed alone), step 2 is split: the
+cascade, the servos' positions (sim/faults.py), then the row and the plant.
 
 Reference frames: the mission, the plan and the FSM place the vehicle by its skids (alt 0 is
 standing on the ground, §5's "startup ground position" z₁); the plant, like an estimator,
