@@ -16,8 +16,8 @@ One tick k (t_k = k T_s):
 Nothing after step 2 reads the plant's x(t_k+1): the report, the monitor and the envelope's
 message use x(t_k) as read in step 1, so the order is the paper's (Fig. 2: the plant runs on
 δ_k while the FSM computes the next reference). With actuator faults (or paced at wall-clock
-time, so that the cascade is timed alone), step 2 is split: the
-cascade, the servos' positions (sim/faults.py), then the row and the plant.
+time, so that the cascade is timed alone), step 2 is split: the cascade, the servos' positions
+(sim/faults.py), then the row and the plant.
 
 Reference frames: the mission, the plan and the FSM place the vehicle by its skids (alt 0 is
 standing on the ground, §5's "startup ground position" z₁); the plant, like an estimator,
