@@ -162,3 +162,22 @@ def test_a_run_that_never_reaches_end_stops_at_the_time_limit():
 def test_bad_settings_are_refused_with_the_setting_named(changes, match):
     with pytest.raises(SimError, match=match):
         SimSettings(**changes)
+
+
+def test_a_paced_run_flies_the_same_log_through_the_split_tick(monkeypatch):
+    """``realtime`` paces the loop and times the cascade apart from the plant, so the tick takes
+    the split path (cascade, then row and plant) instead of the fused call: the log must be the
+    same, bit for bit. Sleeping is skipped here, so the run is paced at no cost."""
+    import smoothflight.sim.loop as loop
+
+    monkeypatch.setattr(loop.time, "sleep", lambda seconds: None)
+    plan = plan_of("line-1", "sr")
+    paced = fly(plan, SimSettings(seed=3), realtime=True)
+    plain = fly(plan, SimSettings(seed=3))
+    assert paced.log.data.tobytes() == plain.log.data.tobytes()
+    assert paced.events == plain.events
+    pacing = paced.pacing
+    assert pacing is not None and plain.pacing is None
+    assert pacing.ticks == len(paced.log) - 1  # the last tick ends at End, before the FSM runs
+    assert 0.0 < pacing.control_us_median <= pacing.control_us_max
+    assert 0.0 < pacing.control_cpu_share < 1.0
