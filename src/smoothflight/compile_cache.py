@@ -1,0 +1,62 @@
+"""numba's on-disk cache, kept consistent with every source file compiled code depends on.
+
+numba re-checks a cached function against its own file only (modification time and size). A
+function compiled into another one — the derivative into the RK4 step, the cascade and the plant
+into the closed loop's tick, the heading into the FSM's segment step — and the module constants
+they read (state indices, log columns, v_ε) are frozen into the caller's cache: edit them, and
+the caller keeps running the old code, silently. So at import the package hashes the source of
+the layers with compiled code (``COMPILED_LAYERS``); when the hash differs from the one the caches
+were built from, it deletes the package's cache files and numba compiles afresh (≈ 15 s).
+
+Only the default cache, ``__pycache__`` beside the sources, is managed (a developer's checkout);
+with ``NUMBA_CACHE_DIR`` set, or a package folder that cannot be written, nothing is done.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+
+PACKAGE_DIR = Path(__file__).resolve().parent
+COMPILED_LAYERS = ("mission.py", "native.py", "plant", "control", "fsm", "sim", "bench")
+"""The package's modules with compiled code, and those whose constants compiled code reads."""
+STAMP = PACKAGE_DIR / "__pycache__" / "numba-sources.sha256"
+
+
+def source_digest(package_dir: Path = PACKAGE_DIR) -> str:
+    """SHA-256 over the relative path and bytes of every ``.py`` file of ``COMPILED_LAYERS``."""
+    digest = hashlib.sha256()
+    for layer in COMPILED_LAYERS:
+        root = package_dir / layer
+        files = [root] if root.is_file() else sorted(root.rglob("*.py"))
+        for path in files:
+            digest.update(str(path.relative_to(package_dir)).encode())
+            digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def cache_files(package_dir: Path = PACKAGE_DIR) -> list[Path]:
+    """numba's index and data files in the package's ``__pycache__`` folders."""
+    return [path for pattern in ("*.nbi", "*.nbc") for path in package_dir.rglob(f"__pycache__/{pattern}")]
+
+
+def refresh(package_dir: Path = PACKAGE_DIR, stamp: Path = STAMP) -> bool:
+    """Delete the cache files if they were built from other sources; True when it deleted them."""
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return False
+    digest = source_digest(package_dir)
+    try:
+        if stamp.read_text(encoding="ascii") == digest:
+            return False
+    except (OSError, UnicodeDecodeError):
+        pass
+    try:
+        stale = cache_files(package_dir)
+        for path in stale:
+            path.unlink(missing_ok=True)
+        stamp.parent.mkdir(exist_ok=True)
+        stamp.write_text(digest, encoding="ascii")
+    except OSError:
+        return False
+    return bool(stale)
