@@ -18,6 +18,9 @@ import hashlib
 import os
 from pathlib import Path
 
+from smoothflight.atomic import atomic_write_text
+from smoothflight.errors import OutputError
+
 PACKAGE_DIR = Path(__file__).resolve().parent
 COMPILED_LAYERS = ("mission.py", "native.py", "plant", "control", "fsm", "sim", "bench")
 """The package's modules with compiled code, and those whose constants compiled code reads."""
@@ -55,8 +58,7 @@ def refresh(package_dir: Path = PACKAGE_DIR, stamp: Path = STAMP) -> bool:
         stale = cache_files(package_dir)
         for path in stale:
             path.unlink(missing_ok=True)
-        stamp.parent.mkdir(exist_ok=True)
-        stamp.write_text(digest, encoding="ascii")
-    except OSError:
+        atomic_write_text(stamp, digest)
+    except (OSError, OutputError):
         return False
     return bool(stale)
