@@ -27,16 +27,23 @@ COMPILED_LAYERS = ("mission.py", "native.py", "plant", "control", "fsm", "sim", 
 STAMP = PACKAGE_DIR / "__pycache__" / "numba-sources.sha256"
 
 
+def tree_digest(package_dir: Path, layers: tuple[str, ...], suffixes: tuple[str, ...]) -> str:
+    """SHA-256 over the relative path and bytes of every file with one of ``suffixes`` in
+    ``layers`` (files, or folders searched whole) of ``package_dir``."""
+    digest = hashlib.sha256()
+    for layer in layers:
+        root = package_dir / layer
+        files = [root] if root.is_file() else sorted(p for p in root.rglob("*") if p.is_file())
+        for path in files:
+            if path.suffix in suffixes:
+                digest.update(str(path.relative_to(package_dir)).encode())
+                digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
 def source_digest(package_dir: Path = PACKAGE_DIR) -> str:
     """SHA-256 over the relative path and bytes of every ``.py`` file of ``COMPILED_LAYERS``."""
-    digest = hashlib.sha256()
-    for layer in COMPILED_LAYERS:
-        root = package_dir / layer
-        files = [root] if root.is_file() else sorted(root.rglob("*.py"))
-        for path in files:
-            digest.update(str(path.relative_to(package_dir)).encode())
-            digest.update(path.read_bytes())
-    return digest.hexdigest()
+    return tree_digest(package_dir, COMPILED_LAYERS, (".py",))
 
 
 def cache_files(package_dir: Path = PACKAGE_DIR) -> list[Path]:

@@ -12,6 +12,7 @@ import json
 from pathlib import Path
 
 from smoothflight.atomic import atomic_open
+from smoothflight.compile_cache import tree_digest
 from smoothflight.experiments.flight import RunSpec
 from smoothflight.experiments.record import RunRecord, from_npz, to_npz_bytes
 from smoothflight.experiments.scenarios import RunKey
@@ -35,16 +36,8 @@ FLIGHT_LAYERS = (
 
 
 def code_fingerprint(package_dir: Path = PACKAGE_DIR) -> str:
-    """SHA-256 over the relative path and bytes of every file of ``FLIGHT_LAYERS``."""
-    digest = hashlib.sha256()
-    for layer in FLIGHT_LAYERS:
-        root = package_dir / layer
-        files = [root] if root.is_file() else sorted(p for p in root.rglob("*") if p.is_file())
-        for path in files:
-            if path.suffix in (".py", ".yaml", ".json"):
-                digest.update(str(path.relative_to(package_dir)).encode())
-                digest.update(path.read_bytes())
-    return digest.hexdigest()
+    """SHA-256 over the relative path and bytes of every source and data file of ``FLIGHT_LAYERS``."""
+    return tree_digest(package_dir, FLIGHT_LAYERS, (".py", ".yaml", ".json"))
 
 
 def run_fingerprint(spec: RunSpec, code: str) -> str:
