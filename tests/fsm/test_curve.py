@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from smoothflight.fsm.curve import advance_distance, advance_packed, advance_u, make_curve, position
+from smoothflight.fsm.curve import Q0, Q4, advance_distance, advance_packed, advance_u, make_curve, position
 from smoothflight.mission import V_EPSILON
 from smoothflight.trajectory.length import adaptive_lengths
 from smoothflight.trajectory.segment import Segment, SegmentKind, point, speed_norm
@@ -24,7 +24,7 @@ def test_curve_quartic_is_the_squared_speed_norm():
     s = segment((1.0, -2.0, 3.0, 0.5), (-0.5, 1.5, 2.0, 1.0), (0.3, 0.0, -1.0, -10.0))
     c = make_curve(s)
     for u in np.linspace(0.0, 1.0, 11):
-        q = np.polyval((c.q4, c.q3, c.q2, c.q1, c.q0), u)
+        q = np.polyval(c.packed[Q4 : Q0 + 1], u)
         assert q == pytest.approx(speed_norm(s, u) ** 2, rel=1e-13)
         assert position(c, u) == pytest.approx(point(s, u), abs=1e-14)
 

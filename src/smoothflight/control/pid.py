@@ -71,7 +71,7 @@ INTEGRAL, DERIVATIVE, MEASUREMENT, KP, STARTED = range(5)
 """The state row of one PID: I and D (output units), the last measurement y, the Kp last used,
 and 1.0 once the first sample has set y and Kp (0.0 before)."""
 
-STATE_SIZE = 5
+STATE_SIZE = STARTED + 1
 
 
 class PidState:

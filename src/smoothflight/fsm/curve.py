@@ -40,7 +40,8 @@ ARC_ITERATIONS = 60
 
 @dataclass(frozen=True, slots=True)
 class Curve:
-    """p_xi and p_vi of one segment as floats, with Q(u) = |p'(u)|² = q4 u⁴ + … + q0."""
+    """p_xi and p_vi of one segment as floats (for the Python of segment entries), and everything
+    the compiled advance needs packed in one array."""
 
     segment: Segment
     kind: SegmentKind
@@ -61,22 +62,18 @@ class Curve:
     vb: float
     vc: float
     vd: float
-    q4: float
-    q3: float
-    q2: float
-    q1: float
-    q0: float
-    step_panel: float
-    """Widest u-interval one STEP_RULE may span: a quarter of the segment's Eq. 3 panel."""
-    edges: tuple[float, ...]
-    """0, the segment's ``breaks`` (pieces of Eq. 3 around a vanishing |p'|), 1; just (0, 1) for
-    an ordinary segment."""
-    ramp_rate: float
-    """dp_v/ds (1/s) when p_v is linear in σ (step and ramp schedules), else NaN."""
     packed: np.ndarray = field(compare=False, repr=False)
-    """The curve's numbers for compiled code, in one array (one argument per call): ``Q4`` … ``Q0``,
-    ``STEP_PANEL``, ``VA`` … ``VD``, ``LENGTH``, ``RAMP_RATE``, ``XA`` … ``ZD``, then the edges from
-    ``EDGES`` on."""
+    """One argument per compiled call:
+
+    - ``Q4`` … ``Q0``: Q(u) = |p'(u)|² = q4 u⁴ + … + q0;
+    - ``STEP_PANEL``: the widest u-interval one STEP_RULE may span, a quarter of the segment's
+      Eq. 3 panel;
+    - ``VA`` … ``VD``: p_vi; ``LENGTH``: l_i;
+    - ``RAMP_RATE``: dp_v/ds (1/s) when p_v is linear in σ (step and ramp schedules), else NaN;
+    - ``XA`` … ``ZD``: p_xi;
+    - from ``EDGES`` on: 0, the segment's ``breaks`` (pieces of Eq. 3 around a vanishing |p'|), 1;
+      just (0, 1) for an ordinary segment.
+    """
 
 
 (Q4, Q3, Q2, Q1, Q0, STEP_PANEL, VA, VB, VC, VD, LENGTH, RAMP_RATE, XA, XB, XC, XD, YA, YB, YC, YD, ZA, ZB,
@@ -102,10 +99,7 @@ def make_curve(segment: Segment) -> Curve:
         (*q, step_panel, *v, segment.length, ramp_rate, *segment.x, *segment.y, *segment.z, *edges),
         dtype=np.float64,
     )
-    return Curve(
-        segment, segment.kind, segment.length, *segment.x, *segment.y, *segment.z, *v, *q, step_panel, edges,
-        ramp_rate, packed,
-    )
+    return Curve(segment, segment.kind, segment.length, *segment.x, *segment.y, *segment.z, *v, packed)
 
 
 def speed(c: Curve, sigma: float) -> float:
