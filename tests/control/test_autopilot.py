@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 
@@ -15,6 +16,8 @@ from smoothflight.control.autopilot import (
     PSI,
     THETA,
     AutopilotState,
+    R,
+    StuckServo,
     U,
     X,
     Y,
@@ -167,7 +170,7 @@ def test_a_stuck_collective_switches_to_rotor_speed_without_a_step(config):
         last = step(config, stuck, below)
     col_stuck = 0.55
     a = step(config, flying, below)
-    b = step(config, stuck, below, stuck_col=col_stuck)
+    b = step(config, stuck, below, stuck=StuckServo("col", col_stuck))
     assert b.col == col_stuck and (b.lon, b.lat) == (a.lon, a.lat)
     # Ω_c continues from the command in force, so the throttle is the one of the flying autopilot.
     assert stuck.omega_c == pytest.approx(config.trim.omega_radps, abs=1e-12)
@@ -188,7 +191,7 @@ def test_on_rotor_speed_the_climb_error_integrates_into_omega_c(config):
         step(config, ap, vehicle(config, z=z))
         omegas = []
         for _ in range(10):
-            step(config, ap, vehicle(config, z=z), stuck_col=config.trim.sticks.col)
+            step(config, ap, vehicle(config, z=z), stuck=StuckServo("col", config.trim.sticks.col))
             omegas.append(ap.omega_c)
         per_tick = gains.kp * config.h_s / gains.ti_s * e
         expected = [config.trim.omega_radps + sign * n * per_tick for n in range(10)]
@@ -204,13 +207,62 @@ def test_on_rotor_speed_the_reference_climb_is_fed_forward_through_the_heave_mod
     ap = AutopilotState(config, HOVER)
     at_reference = vehicle(config)
     step(config, ap, at_reference)
-    step(config, ap, at_reference, stuck_col=config.trim.sticks.col)
+    step(config, ap, at_reference, stuck=StuckServo("col", config.trim.sticks.col))
     assert ap.omega_c == pytest.approx(config.trim.omega_radps, abs=1e-12)
-    step(config, ap, at_reference, v_fsm=(0.0, 0.0, dv), stuck_col=config.trim.sticks.col)
+    step(config, ap, at_reference, v_fsm=(0.0, 0.0, dv), stuck=StuckServo("col", config.trim.sticks.col))
     accel = min(dv / config.h_s, rotor.climb_accel_ff_max_mps2)
     expected = (config.trim.omega_radps - dv * (rotor.gains.kp + rotor.per_climb_radps_per_mps)
                 - accel * rotor.per_climb_accel_radps_per_mps2)
     assert ap.omega_c == pytest.approx(expected, abs=1e-9)
+
+
+# --- a cyclic stuck: the spin (SPIN_ON_LON, SPIN_ON_LAT) -------------------------------------------
+
+
+@pytest.mark.parametrize("direction", [1.0, -1.0])
+def test_a_stuck_cyclic_spins_the_heading_on_from_the_last_reference_at_the_spin_acceleration(
+    config, direction
+):
+    # Flying on a heading reference of 0.3 rad held still, the vehicle turning at ψ̇ = 0.4 rad/s
+    # (level: r = ψ̇). From the first spin tick the heading reference turns on from 0.3 rad, its rate
+    # from the 0 flown growing by spin_accel · h a tick the spin's way (whichever way the vehicle
+    # turns), up to the spin rate; ψ_fsm (1 rad from then on) is no longer flown.
+    config = dataclasses.replace(config, spin=dataclasses.replace(config.spin, direction=direction))
+    spin, h = config.spin, config.h_s
+    here = vehicle(config)
+    here[PHI] = here[THETA] = 0.0
+    here[R] = 0.4
+    ap = AutopilotState(config, HOVER)
+    step(config, ap, here, psi=0.3)
+    step(config, ap, here, psi=0.3)
+    stuck = StuckServo("lat", config.trim.sticks.lat)
+    heading, rate = 0.3, 0.0
+    for _ in range(int(1.5 * spin.spin_rate_radps / (spin.spin_accel_radps2 * h))):
+        step(config, ap, here, psi=1.0, stuck=stuck)
+        rate = direction * min(abs(rate) + spin.spin_accel_radps2 * h, spin.spin_rate_radps)
+        heading = wrap_pi(heading + rate * h)
+        assert ap.psi_ref == pytest.approx(heading, abs=1e-9)
+    assert rate == direction * spin.spin_rate_radps
+
+
+@pytest.mark.parametrize(("channel", "working"), [("lat", "lon"), ("lon", "lat")])
+def test_a_stuck_cyclic_is_held_where_it_is_and_the_other_axis_blends_over_without_a_step(
+    config, channel, working
+):
+    # Two autopilots with the same history of a vehicle 1 m off its reference; one learns a cyclic
+    # is stuck. Its stuck axis gets the servo's position, its working axis starts where the flying
+    # one's attitude loop is and moves to the rate loop's δ by blend_s (h / blend_s of it at once).
+    off = vehicle(config, x=1.0)
+    flying, spinning = AutopilotState(config, HOVER), AutopilotState(config, HOVER)
+    for _ in range(20):
+        step(config, flying, off)
+        step(config, spinning, off)
+    position = getattr(config.trim.sticks, channel) + 0.1
+    a = step(config, flying, off)
+    b = step(config, spinning, off, stuck=StuckServo(channel, position))
+    assert getattr(b, channel) == position
+    assert abs(getattr(b, working) - getattr(a, working)) < 0.005
+    assert (b.col, b.t) == pytest.approx((a.col, a.t), abs=1e-12)
 
 
 def test_the_sticks_applied_are_the_ground_sticks_before_the_first_tick_then_the_last_output(config):

@@ -114,3 +114,55 @@ def test_a_bad_rotor_speed_file_names_the_item_and_rule(tmp_path, rotor_speed, e
     assert message.startswith(str(path)) and rule in message and "\n" not in message
     if item:
         assert f": {item}: " in message
+
+
+@pytest.fixture(scope="module")
+def spin():
+    from importlib import resources
+
+    return yaml.safe_load(resources.files("smoothflight").joinpath("data", "spin.yaml").read_text())
+
+
+def test_the_spin_loads_with_the_design_models_rate_gains(shipped, spin):
+    steering = load_config().spin
+    assert steering.spin_rate_radps == spin["spin_rate_radps"]
+    assert steering.rate_gains.kp == spin["rate_gains"]["kp"]
+    assert steering.rate_limits.tt_s == spin["rate_limits"]["tt_s"]
+    # K_roll and K_pitch are gains.yaml's design model, not a second copy.
+    model = shipped["design"]["model"]
+    assert (steering.k_roll_radps, steering.k_pitch_radps) == (model["k_roll_radps"], model["k_pitch_radps"])
+
+
+@pytest.mark.parametrize(
+    ("edit", "item", "rule"),
+    [
+        (lambda d: d.update(spin_rate_radps=0.0), "spin_rate_radps", "must be a finite number > 0"),
+        (lambda d: d.update(tilt_gain_per_s=float("inf")), "tilt_gain_per_s", "must be a finite number > 0"),
+        (lambda d: d.update(blend_s="1 s"), "blend_s", "must be a number"),
+        (lambda d: d.update(direction=0.5), "direction", "must be 1 or -1"),
+        (lambda d: d["rate_limits"].update(tt_s=0.001), "rate_limits", "Tt must be ≥ the sample time"),
+        (lambda d: d["rate_gains"].update(kp=-0.3), "rate_gains", "Kp must be ≥ 0"),
+        (lambda d: d.pop("velocity_gain_per_s"), None, "missing velocity_gain_per_s"),
+        (lambda d: d.update(spin_sign=1), None, "unknown key 'spin_sign'"),
+    ],
+)
+def test_a_bad_spin_file_names_the_item_and_rule(tmp_path, spin, edit, item, rule):
+    data = copy.deepcopy(spin)
+    edit(data)
+    path = tmp_path / "spin.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ControlError) as info:
+        load_config(spin_path=path)
+    message = str(info.value)
+    assert message.startswith(str(path)) and rule in message and "\n" not in message
+    if item:
+        assert f": {item}: " in message
+
+
+def test_a_gains_file_without_the_design_models_roll_rate_is_refused(tmp_path, shipped):
+    data = copy.deepcopy(shipped)
+    del data["design"]["model"]["k_roll_radps"]
+    path = tmp_path / "gains.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ControlError, match=r"design\.model: missing k_roll_radps"):
+        load_config(path)

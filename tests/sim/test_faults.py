@@ -6,6 +6,7 @@ docs/faults.md flies the example missions.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from concurrent.futures import ProcessPoolExecutor
@@ -237,6 +238,94 @@ def test_a_stuck_lateral_servo_is_logged_as_held_and_lands_at_once_without_the_h
     assert descent.target is Mode.DESCENT and "cannot hold" in descent.reason
     assert descent.t_s - commanded.t_s < SimSettings().fsm.safe_hold_s / 2
     assert ft.outcome(flight)[0] is ft.Outcome.SAFE
+
+
+def spin_flight(offset: float, start_s: float = HOVER_START_S, spin_rate_radps: float | None = None):
+    """The hop with δ_lat stuck ``offset`` from its trim; the packaged spin, or one at another rate."""
+    config = load_config()
+    if spin_rate_radps is not None:
+        config = dataclasses.replace(
+            config, spin=dataclasses.replace(config.spin, spin_rate_radps=spin_rate_radps)
+        )
+    faults = Faults(stuck=(StuckActuator("lat", start_s, config.trim.sticks.lat + offset),))
+    return fly(hop_plan(), SimSettings(seed=0, faults=faults), autopilot=config), config
+
+
+TALL_HOP = {
+    **HOP, "waypoints": [HOP["waypoints"][0], {**HOP["waypoints"][1], "alt": 10}, HOP["waypoints"][2]]
+}
+TALL_HOVER_S = 25.0
+"""Inside the 10 m hop's hover: its descent gives 7 s of steady spin."""
+
+
+@functools.cache
+def tall_hop_plan():
+    return build_plan(mission_from_mapping(TALL_HOP, "tall-hop.yaml"))
+
+
+@pytest.mark.parametrize(
+    ("channel", "offset"), [("lat", 0.08), ("lat", -0.15), ("lon", 0.08), ("lon", -0.15)]
+)
+def test_a_cyclic_stuck_off_trim_is_flown_down_spinning_with_the_closed_form_tilt_error(channel, offset):
+    """δ_lat stuck Δ off trim rolls the fuselage at p_s = K_roll Δ beyond the −ψ̇ sin θ_trim that
+    spinning it asks (δ_lon: pitch, q_s = K_pitch Δ − ψ̇ sin φ_trim). Spinning at ω, the steady tilt
+    error e (heading frame) follows in closed form (docs/faults.md): with u = t − t_trim the tilt
+    beyond trim and β = k_v k_x / ω², the velocity loop asks a/g = (k_v/ω)(J u + (k_x/ω) u) of a
+    tilt circling at ω, so e = (1 − β) u − (k_v/ω) J u; the stuck axis fixes u_fwd = p_s / ω
+    (u_right = q_s / ω) and the working axis's law ω u_right = k e_fwd (ω u_fwd = −k e_right)."""
+    config = load_config()
+    spin, trim = config.spin, config.trim
+    faults = Faults(stuck=(StuckActuator(channel, TALL_HOVER_S, getattr(trim.sticks, channel) + offset),))
+    flight = fly(tall_hop_plan(), SimSettings(seed=0, faults=faults))
+    result, detail = ft.outcome(flight)
+    assert result is ft.Outcome.SAFE, detail
+    log = flight.log
+    steady = ((log["m0"] == Mode.DESCENT) & (log["t"] > log.meta["safe_landing"]["t_s"] + 3.0)
+              & (log["z"] < -1.5))
+    assert steady.sum() > 300
+    phi, theta, p, q, r, phi_ref, theta_ref = (
+        log[c][steady] for c in ("phi", "theta", "p", "q", "r", "phi_ref", "theta_ref")
+    )
+    omega = np.mean((q * np.sin(phi) + r * np.cos(phi)) / np.cos(theta))  # ψ̇
+    assert abs(omega) == pytest.approx(spin.spin_rate_radps, rel=0.02)
+    e_fwd = np.mean(-np.cos(phi) * np.sin(theta) + theta_ref - trim.theta_rad + math.sin(trim.theta_rad))
+    e_right = np.mean(np.sin(phi) - (phi_ref - trim.phi_rad) - math.sin(trim.phi_rad))
+    k, kv = spin.tilt_gain_per_s, spin.velocity_gain_per_s
+    beta = kv * spin.position_gain_per_s / omega**2
+    gain = (1.0 - beta) / (1.0 - k * kv / omega**2)
+    if channel == "lat":
+        p_s = np.mean(np.cos(phi) * p) + omega * math.sin(trim.theta_rad)
+        assert p_s == pytest.approx(spin.k_roll_radps * offset, rel=0.1)
+        u_fwd = p_s / omega
+        expected_fwd = gain * u_fwd
+        expected_right = (1.0 - beta) * k * expected_fwd / omega - kv / omega * u_fwd
+    else:
+        q_s = np.mean(np.cos(theta) * q - np.sin(phi) * np.sin(theta) * p) - omega * math.sin(trim.phi_rad)
+        asked = omega * math.sin(trim.phi_rad)
+        assert q_s == pytest.approx(spin.k_pitch_radps * offset - asked, rel=0.1, abs=0.03)
+        u_right = q_s / omega
+        expected_right = gain * u_right
+        expected_fwd = -(1.0 - beta) * k * expected_right / omega + kv / omega * u_right
+    assert e_fwd == pytest.approx(expected_fwd, rel=0.1, abs=0.01)
+    assert e_right == pytest.approx(expected_right, rel=0.1, abs=0.01)
+
+
+def test_without_the_spin_a_lateral_cyclic_stuck_off_trim_rolls_over():
+    # The same fault, the spin rate 0.001 rad/s: nothing moves the disc about the roll axis.
+    flight, _ = spin_flight(0.15, spin_rate_radps=1e-3)
+    assert flight.end is EndReason.ATTITUDE and ft.outcome(flight)[0] is ft.Outcome.LOST
+
+
+def test_a_cyclic_stuck_in_the_final_landing_is_found_and_flown_around():
+    # At 24 s the hop is in WP_land: the FSM lands on (no Hover), the monitor's servo check is armed
+    # there too, so the autopilot spins (without the spin this fault rolls the vehicle over at 27 s).
+    flight, config = spin_flight(0.1, start_s=24.0)
+    assert flight.states[-3:] == ("WP_land", "Descent", "End")
+    assert flight.safe_landing.startswith("servo d_lat")
+    result, detail = ft.outcome(flight)
+    assert result is ft.Outcome.SAFE, detail
+    after = flight.log["t"] > flight.log.meta["safe_landing"]["t_s"] + 2.0
+    assert np.median(np.abs(flight.log["r"][after])) == pytest.approx(config.spin.spin_rate_radps, rel=0.05)
 
 
 def test_a_stuck_collective_lands_softly_on_rotor_speed():

@@ -15,17 +15,38 @@ from smoothflight.sim.touchdown import (
 from tests.sim.flights import flight_of
 from tests.sim.synthetic import synthetic_log
 
+REST_Z = -0.2
+"""The c.g.'s height at rest on the skids of ``synthetic_log``'s default offset (0.2 m)."""
+
 
 def test_touchdown_speeds_are_those_before_the_last_touchdown_even_if_the_skids_lift_off_after():
     # Level attitude, heading north: NED velocity = body velocity. The touchdown is tick 2 → 3;
     # the run's last tick (4) is airborne again (a bounce), which must not hide the touchdown.
     rows = [
-        {"w": 0.3, "u": 0.1}, {"w": 0.6, "u": 0.4, "v": 0.3}, {"w": 0.8, "u": 1.2, "v": 0.5},
-        {"contact": 1.0}, {"w": -0.1},
+        {"w": 0.3, "u": 0.1, "z": REST_Z - 0.1}, {"w": 0.6, "u": 0.4, "v": 0.3, "z": REST_Z - 0.05},
+        {"w": 0.8, "u": 1.2, "v": 0.5, "z": REST_Z - 0.015}, {"contact": 1.0, "z": REST_Z},
+        {"w": -0.1, "z": REST_Z - 0.002},
     ]
     sink, across = touchdown_speeds_mps(synthetic_log(rows))
     assert sink == pytest.approx(0.8) and across == pytest.approx(1.3)
     assert touchdown_speeds_mps(synthetic_log(rows[:3])) is None  # never touched down
+
+
+def test_a_touchdown_the_rotor_lifts_by_a_millimetre_is_read_before_it_not_at_the_next_contact():
+    # Tick 2 → 3 meets the ground at 0.45 m/s down: the plant sets the vehicle at rest (contact),
+    # the rotor lifts it by 1.3 mm (contact 0 at tick 4), and it settles again at tick 5, from
+    # rest. The touchdown is the meeting before tick 3, not the settling from rest.
+    rows = [
+        {"w": 0.45, "u": 0.8, "z": REST_Z - 0.03}, {"w": 0.45, "u": 0.8, "z": REST_Z - 0.012},
+        {"w": 0.45, "u": 0.6, "v": 0.8, "z": REST_Z - 0.002}, {"contact": 1.0, "z": REST_Z},
+        {"w": -0.002, "v": -0.009, "z": REST_Z - 0.0013}, {"contact": 1.0, "z": REST_Z},
+    ]
+    sink, across = touchdown_speeds_mps(synthetic_log(rows))
+    assert sink == pytest.approx(0.45) and across == pytest.approx(1.0)
+    # Lifted by more than HOP_M it had flown again: the later touchdown, from its own approach, counts.
+    hopped = [*rows[:5], {"w": 0.1, "u": 0.2, "z": REST_Z - 0.02}, {"w": 0.2, "z": REST_Z - 0.004},
+              {"contact": 1.0, "z": REST_Z}]
+    assert touchdown_speeds_mps(synthetic_log(hopped)) == pytest.approx((0.2, 0.0))
 
 
 @pytest.mark.parametrize(

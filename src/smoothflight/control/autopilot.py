@@ -21,6 +21,22 @@ collective the thrust goes with Ω²: a lower Ω descends):
                                                                 heave model's inverse of the
                                                                 reference climb as feed-forward)
 
+With a cyclic servo stuck (SPIN_ON_LON: δ_lat stuck; SPIN_ON_LAT: δ_lon stuck) the vehicle spins
+about its mast at ``SpinSteering.spin_rate_radps`` and steers its tilt with the one cyclic axis
+left; the spin carries that axis round, and the stuck axis's steady rate only makes the tilt
+circle (radius rate / spin rate) instead of grow (docs/faults.md derives it):
+
+    velocity      P on velocity and position error (NED) → acceleration command a_n, a_e
+    tilt          t = the thrust's horizontal direction, e = t − (a/g + trim tilt) in the heading
+                  frame; working axis lon: q_c = (ψ̇ sin φ_trim + k e_fwd + sin φ sin θ p) / cos θ
+                                       lat: p_c = (−ψ̇ sin θ_trim − k e_right) / cos φ
+                  so that, with ṫ ≈ R_ψ (−q, p), the error obeys s² + k s + ψ̇² (stable either way)
+    rate_roll,    p_c − p, q_c − q → δ_lat, δ_lon         (PI, the model's 1/K_att p_c feed-forward;
+    rate_pitch                                            blended in from the attitude loop's δ)
+    heading       ψ_ref turning at the spin rate in place of ψ_fsm, from the heading reference and
+                  rate last flown at spin_accel_radps2, the way the main rotor's torque turns the
+                  fuselage (the tail rotor does less)
+
 Bumpless transfer (Fig. 2): when the pilot has the sticks (m_a = 0), or on the ground before
 takeoff (Off, Ground, Runup: the ground sticks), every loop tracks: the actuator loops follow the
 stick applied, and each outer loop follows what its inner loop measures (velocity, acceleration
@@ -47,9 +63,10 @@ U, V, W, P, Q, R, PHI, THETA, PSI, A1, B1, OMEGA, X, Y, Z = range(15)
 LOOPS = ("pos_n", "pos_e", "vel_n", "vel_e", "roll", "pitch", "alt", "climb", "yaw", "gov")
 """The PID array, in the order of every gain set."""
 POS_N, POS_E, VEL_N, VEL_E, ROLL, PITCH, ALT, CLIMB, YAW, GOV = range(len(LOOPS))
-CLIMB_ROTOR = len(LOOPS)
-"""The row, after the scheduled loops, of the climb loop on rotor speed: one gain set, flown only
-with the collective stuck."""
+CLIMB_ROTOR, RATE_ROLL, RATE_PITCH = len(LOOPS), len(LOOPS) + 1, len(LOOPS) + 2
+"""The rows after the scheduled loops, one gain set each: the climb loop on rotor speed (flown
+with the collective stuck) and the roll and pitch rate loops (flown with a cyclic stuck)."""
+EXTRA_ROWS = 3
 
 _new = tuple.__new__
 """Builds the Sticks from a tuple without its keyword-parsing ``__new__`` (twice as fast)."""
@@ -60,19 +77,23 @@ _GAIN_ROWS = struct.Struct(f"={len(LOOPS) * len(PidGains._fields)}d")
 GROUND_MODES = frozenset({0, 1, 2})
 """Off, Ground, Runup: the vehicle sits on the ground with the ground sticks applied."""
 
-FLY, GROUND_HOLD, MANUAL, FLY_ON_ROTOR_SPEED = 0, 1, 2, 3
+FLY, GROUND_HOLD, MANUAL, FLY_ON_ROTOR_SPEED, SPIN_ON_LON, SPIN_ON_LAT = 0, 1, 2, 3, 4, 5
 """What the cascade does this tick: fly; hold the ground sticks (the governor flies); pass the
 pilot's sticks (every loop tracks); fly with the collective held where its stuck servo is, the
-climb loop commanding Ω_c."""
+climb loop commanding Ω_c; spin and steer the tilt with δ_lon (δ_lat held where its stuck servo
+is) or with δ_lat (δ_lon held)."""
 
 (COL_TRIM, LON_TRIM, LAT_TRIM, PED_TRIM, THR_TRIM, PHI_TRIM, THETA_TRIM, OMEGA_C, PED_PER_COL, H, G,
- YAW_RATE_FF_MAX, OMEGA_PER_CLIMB, OMEGA_PER_CLIMB_ACCEL, CLIMB_ACCEL_FF_MAX) = range(15)
+ YAW_RATE_FF_MAX, OMEGA_PER_CLIMB, OMEGA_PER_CLIMB_ACCEL, CLIMB_ACCEL_FF_MAX, SPIN_RATE, SPIN_ACCEL,
+ SPIN_DIRECTION, SPIN_MARGIN, SPIN_BLEND, TILT_GAIN, SPIN_VEL_GAIN, SPIN_POS_GAIN, K_ROLL,
+ K_PITCH) = range(25)
 """The cascade's constants, in the order of ``AutopilotState.constants``."""
 
 (OUT_COL, OUT_LON, OUT_LAT, OUT_PED, OUT_THR, OUT_PHI_REF, OUT_THETA_REF, OUT_VN, OUT_VE, OUT_VD,
- OUT_OMEGA_C) = range(11)
+ OUT_OMEGA_C, OUT_PSI_REF, OUT_PSI_RATE, OUT_SPIN_S) = range(14)
 """What one cascade tick writes: the sticks applied, the attitude references, the NED velocity,
-the governor's Ω_c."""
+the governor's Ω_c, the heading reference flown and its rate (ψ_fsm's, or the spin's), the time
+spun so far; a spin continues from the last tick's."""
 
 
 @dataclass(frozen=True)
@@ -110,6 +131,45 @@ class RotorSpeedClimb:
 
 
 @dataclass(frozen=True)
+class SpinSteering:
+    """The spin flown when a cyclic servo is stuck (``data/spin.yaml``, docs/faults.md)."""
+
+    spin_rate_radps: float
+    """|r| of the spin: the tilt error's natural frequency, and the rate whose ratio to the stuck
+    axis's steady rate is the residual tilt."""
+    spin_accel_radps2: float
+    """How fast the heading reference's rate goes from the one flown to the spin rate."""
+    direction: float
+    """+1 or −1: the sign of the spin's yaw rate, unless the other leaves the stuck axis a rate
+    smaller by ``direction_margin_radps`` to circle out (:func:`_spin_direction`)."""
+    direction_margin_radps: float
+    blend_s: float
+    """The working axis's δ goes from the attitude loop's to the rate loop's over this time."""
+    tilt_gain_per_s: float
+    """k: the tilt error's damping term, s² + k s + r²."""
+    velocity_gain_per_s: float
+    """Acceleration command per m/s of velocity error."""
+    position_gain_per_s: float
+    """Velocity command per m of position error."""
+    k_roll_radps: float
+    """Steady roll rate per unit δ_lat (the design model's K_att, ``gains.yaml`` design.model)."""
+    k_pitch_radps: float
+    """Steady pitch rate per unit δ_lon."""
+    rate_gains: PidGains
+    """The roll and pitch rate loops (stick per rad/s)."""
+    rate_limits: PidLimits
+
+
+@dataclass(frozen=True)
+class StuckServo:
+    """A servo the onboard monitor found off its command (``sim.health``), and where it is."""
+
+    channel: str
+    """``Sticks`` field: col, lon, lat, ped or t."""
+    position: float
+
+
+@dataclass(frozen=True)
 class AutopilotConfig:
     """Everything the cascade needs: gains, limits (``LOOPS`` order), trim, ground sticks, h."""
 
@@ -123,10 +183,13 @@ class AutopilotConfig:
     """|ψ̇_fsm| used as feed-forward is clipped to this, so a heading step kicks no pedal."""
     rotor_speed: RotorSpeedClimb
     """The climb loop flown on rotor speed (FLY_ON_ROTOR_SPEED)."""
+    spin: SpinSteering
+    """The spin flown with a cyclic stuck (SPIN_ON_LON, SPIN_ON_LAT)."""
 
 
 class AutopilotState:
-    """The PID state rows (``LOOPS`` and ``CLIMB_ROTOR`` × ``pid.STATE_SIZE``), the scheduler state and
+    """The PID state rows (``LOOPS``, then ``CLIMB_ROTOR``, ``RATE_ROLL``, ``RATE_PITCH`` ×
+    ``pid.STATE_SIZE``), the scheduler state and
     the gains in force as an array, the attitude references, NED velocity, Ω_c and hold mode of the
     last tick, the last ψ_fsm and v_fsm,d."""
 
@@ -138,22 +201,28 @@ class AutopilotState:
 
     def __init__(self, config: AutopilotConfig, m0: int = 0) -> None:
         self.schedule = SchedulerState(config.table, m0)
-        self.pids = np.zeros((len(LOOPS) + 1, STATE_SIZE))
+        self.pids = np.zeros((len(LOOPS) + EXTRA_ROWS, STATE_SIZE))
         self.gains_source: tuple[PidGains, ...] = self.schedule.current
         self.gains = _gain_rows(config, self.gains_source)
         self.gains_buffer = memoryview(self.gains).cast("B")
         self.limits = np.array(
-            [(lim.u_min, lim.u_max, lim.tt_s) for lim in (*config.limits, config.rotor_speed.limits)],
+            [
+                (lim.u_min, lim.u_max, lim.tt_s)
+                for lim in (*config.limits, config.rotor_speed.limits, *(config.spin.rate_limits,) * 2)
+            ],
             dtype=np.float64,
         )
-        trim, rotor = config.trim, config.rotor_speed
+        trim, rotor, spin = config.trim, config.rotor_speed, config.spin
         self.constants = np.array(
             (*trim.sticks, trim.phi_rad, trim.theta_rad, trim.omega_radps, trim.ped_per_col, config.h_s,
              config.g_mps2, config.yaw_rate_ff_max_radps, rotor.per_climb_radps_per_mps,
-             rotor.per_climb_accel_radps_per_mps2, rotor.climb_accel_ff_max_mps2),
+             rotor.per_climb_accel_radps_per_mps2, rotor.climb_accel_ff_max_mps2, spin.spin_rate_radps,
+             spin.spin_accel_radps2, spin.direction, spin.direction_margin_radps, spin.blend_s,
+             spin.tilt_gain_per_s, spin.velocity_gain_per_s,
+             spin.position_gain_per_s, spin.k_roll_radps, spin.k_pitch_radps),
             dtype=np.float64,
         )
-        self.out = np.zeros(OUT_OMEGA_C + 1)
+        self.out = np.zeros(OUT_SPIN_S + 1)
         self.out[:OUT_THR + 1] = config.ground  # before the first tick the ground sticks are applied
         self.phi_ref = trim.phi_rad
         self.theta_ref = trim.theta_rad
@@ -170,8 +239,10 @@ class AutopilotState:
 
 
 def _gain_rows(config: AutopilotConfig, scheduled: tuple[PidGains, ...]) -> np.ndarray:
-    """The gains in force, one row per loop: the scheduled ones, then ``CLIMB_ROTOR``'s."""
-    return np.array((*scheduled, config.rotor_speed.gains), dtype=np.float64)
+    """The gains in force, one row per loop: the scheduled ones, then ``CLIMB_ROTOR``'s and the
+    rate loops'."""
+    rate = config.spin.rate_gains
+    return np.array((*scheduled, config.rotor_speed.gains, rate, rate), dtype=np.float64)
 
 
 def _write_gains(state: AutopilotState, scheduled: tuple[PidGains, ...]) -> None:
@@ -202,6 +273,24 @@ _CASCADE_SIGNATURE = (
 """One compiled version: the numbers of the FSM output, ints or floats, are converted to float64."""
 
 
+@njit(cache=True, inline="always")
+def _spin_direction(c, spin_lon, hold_lon, hold_lat):
+    """The spin's sign. Spinning a fuselage rolled φ_trim (pitched θ_trim) asks a pitch rate
+    ψ̇ sin φ_trim (a roll rate −ψ̇ sin θ_trim) of the axis that is stuck, and what it has is
+    K (δ − trim): the tilt circles out the difference. The configured way, unless the other
+    leaves a rate smaller by the margin."""
+    if spin_lon:
+        stuck = c[K_ROLL] * (hold_lat - c[LAT_TRIM])
+        asked = -c[SPIN_RATE] * math.sin(c[THETA_TRIM])
+    else:
+        stuck = c[K_PITCH] * (hold_lon - c[LON_TRIM])
+        asked = c[SPIN_RATE] * math.sin(c[PHI_TRIM])
+    way = c[SPIN_DIRECTION]
+    if abs(stuck + way * asked) < abs(stuck - way * asked) - c[SPIN_MARGIN]:
+        return -way
+    return way
+
+
 @njit(_CASCADE_SIGNATURE, cache=True)
 def cascade(
     pids, gains, limits, c, x, x_n, x_e, x_d, v_n_fsm, v_e_fsm, v_d_fsm, psi_fsm, psi_fsm_last, v_d_fsm_last,
@@ -210,7 +299,8 @@ def cascade(
     """One tick of the cascade (module docstring) on the state array ``x``; writes ``out``.
 
     ``c`` holds the constants (``COL_TRIM`` …), ``hold`` is FLY, GROUND_HOLD or MANUAL with the
-    sticks held, or FLY_ON_ROTOR_SPEED with ``hold_col`` the stuck collective; ``psi_fsm_last`` and
+    sticks held, FLY_ON_ROTOR_SPEED with ``hold_col`` the stuck collective, or SPIN_ON_LON
+    (SPIN_ON_LAT) with ``hold_lat`` (``hold_lon``) the stuck cyclic; ``psi_fsm_last`` and
     ``v_d_fsm_last`` are the previous tick's ψ_fsm and v_fsm,d (the heading-rate and the
     climb-acceleration feed-forward).
     """
@@ -230,20 +320,60 @@ def cascade(
     # What each loop follows while it does not fly: the outer loops what their inner loops
     # measure, the actuator loops the sticks held.
     on_rotor = hold == FLY_ON_ROTOR_SPEED
-    held = hold != FLY and not on_rotor
+    spin_lon, spin_lat = hold == SPIN_ON_LON, hold == SPIN_ON_LAT
+    spinning = spin_lon or spin_lat
+    held = hold != FLY and not on_rotor and not spinning
     a_fwd = -g * (theta - c[THETA_TRIM])
     a_right = g * (phi - c[PHI_TRIM])
     f_an, f_ae = cp * a_fwd - sp * a_right, sp * a_fwd + cp * a_right
 
+    # Spinning, the working axis moves from this cascade's δ to the spin's over blend_s; the
+    # cascade's horizontal loops fly until then, and track after.
+    spin_s = blend = 0.0
+    if spinning:
+        spin_s = out[OUT_SPIN_S] + h
+        blend = min(spin_s / c[SPIN_BLEND], 1.0)
+    blended = held or blend == 1.0
+
     # Horizontal: position → velocity → acceleration (NED), then attitude in the heading frame.
-    vc_n = _loop(pids, gains, limits, POS_N, h, x_n, x[X], v_n_fsm, 0.0, False, v_n, held)
-    vc_e = _loop(pids, gains, limits, POS_E, h, x_e, x[Y], v_e_fsm, 0.0, False, v_e, held)
-    a_n = _loop(pids, gains, limits, VEL_N, h, vc_n, v_n, 0.0, 0.0, False, f_an, held)
-    a_e = _loop(pids, gains, limits, VEL_E, h, vc_e, v_e, 0.0, 0.0, False, f_ae, held)
+    vc_n = _loop(pids, gains, limits, POS_N, h, x_n, x[X], v_n_fsm, 0.0, False, v_n, blended)
+    vc_e = _loop(pids, gains, limits, POS_E, h, x_e, x[Y], v_e_fsm, 0.0, False, v_e, blended)
+    a_n = _loop(pids, gains, limits, VEL_N, h, vc_n, v_n, 0.0, 0.0, False, f_an, blended)
+    a_e = _loop(pids, gains, limits, VEL_E, h, vc_e, v_e, 0.0, 0.0, False, f_ae, blended)
     phi_ref = c[PHI_TRIM] + (cp * a_e - sp * a_n) / g
     theta_ref = c[THETA_TRIM] - (cp * a_n + sp * a_e) / g
     lat = _loop(pids, gains, limits, ROLL, h, phi_ref, phi, c[LAT_TRIM], phi_dot, True, hold_lat, held)
     lon = _loop(pids, gains, limits, PITCH, h, theta_ref, theta, c[LON_TRIM], theta_dot, True, hold_lon, held)
+
+    # The rate loops fly only spinning; otherwise they track the attitude loops' δ.
+    p_c = q_c = 0.0
+    if spinning:
+        # A slower P law on velocity and position (the tilt loop closes at the spin rate); the
+        # attitude references reported are what it asks.
+        kv, kx = c[SPIN_VEL_GAIN], c[SPIN_POS_GAIN]
+        a_n = kv * (kx * (x_n - x[X]) + v_n_fsm - v_n)
+        a_e = kv * (kx * (x_e - x[Y]) + v_e_fsm - v_e)
+        phi_ref = c[PHI_TRIM] + (cp * a_e - sp * a_n) / g
+        theta_ref = c[THETA_TRIM] - (cp * a_n + sp * a_e) / g
+        # The thrust's horizontal direction per unit of thrust, its error from what the acceleration
+        # command and the trim tilt ask, in the heading frame (forward, right).
+        t_n = -(cf * st * cp + sf * sp)
+        t_e = sf * cp - cf * st * sp
+        e_fwd = cp * t_n + sp * t_e - (cp * a_n + sp * a_e) / g + math.sin(c[THETA_TRIM])
+        e_right = cp * t_e - sp * t_n - (cp * a_e - sp * a_n) / g - math.sin(c[PHI_TRIM])
+        # Exactly, ṫ_fwd = ψ̇ t_right − cos θ q + sin φ sin θ p and ṫ_right = −ψ̇ t_fwd + cos φ p:
+        # these rates make ė = −k e of the working axis's component (the trim tilt turns with ψ).
+        q_c = (psi_dot * math.sin(c[PHI_TRIM]) + c[TILT_GAIN] * e_fwd + sf * st * p) / ct
+        p_c = (-psi_dot * math.sin(c[THETA_TRIM]) - c[TILT_GAIN] * e_right) / cf
+    lat_rate = _loop(pids, gains, limits, RATE_ROLL, h, p_c, p, c[LAT_TRIM] + p_c / c[K_ROLL], 0.0, False,
+                     hold_lat if spin_lon else lat, not spin_lat)
+    lon_rate = _loop(pids, gains, limits, RATE_PITCH, h, q_c, q, c[LON_TRIM] + q_c / c[K_PITCH], 0.0, False,
+                     hold_lon if spin_lat else lon, not spin_lon)
+    if spinning:
+        if spin_lon:
+            lat, lon = hold_lat, lon + blend * (lon_rate - lon)
+        else:
+            lat, lon = lat + blend * (lat_rate - lat), hold_lon
 
     # Vertical: altitude → climb rate → collective (climb = −v_d, so every loop gain is positive);
     # on rotor speed the collective loop follows the stuck servo and the climb loop sets Ω_c,
@@ -257,11 +387,21 @@ def cascade(
     omega_c = _loop(pids, gains, limits, CLIMB_ROTOR, h, climb_cmd, -v_d, omega_ff, 0.0, False, c[OMEGA_C],
                     not on_rotor)
 
-    # Heading: wrapped error; trim, collective and heading-rate feed-forward on the pedal.
-    rate_max = c[YAW_RATE_FF_MAX]
-    rate_ff = min(max(wrap_pi(psi_fsm - psi_fsm_last) / h, -rate_max), rate_max)
+    # Heading: wrapped error; trim, collective and heading-rate feed-forward on the pedal. Spinning,
+    # the heading reference turns on from the last one flown, its rate going from the last one to
+    # the spin rate at the spin acceleration.
+    if spinning:
+        heading, rate_ff = out[OUT_PSI_REF], out[OUT_PSI_RATE]
+        target = c[SPIN_RATE] * _spin_direction(c, spin_lon, hold_lon, hold_lat)
+        dr = c[SPIN_ACCEL] * h
+        rate_ff = min(max(target, rate_ff - dr), rate_ff + dr)
+        heading = wrap_pi(heading + rate_ff * h)
+    else:
+        heading = psi_fsm
+        rate_max = c[YAW_RATE_FF_MAX]
+        rate_ff = min(max(wrap_pi(psi_fsm - psi_fsm_last) / h, -rate_max), rate_max)
     ped_ff = c[PED_TRIM] + c[PED_PER_COL] * (col - c[COL_TRIM]) + gains[YAW, 0] * gains[YAW, 2] * rate_ff
-    psi_r = psi + wrap_pi(psi_fsm - psi)
+    psi_r = psi + wrap_pi(heading - psi)
     ped = _loop(pids, gains, limits, YAW, h, psi_r, psi, ped_ff, psi_dot, True, hold_ped, held)
 
     thr = _loop(pids, gains, limits, GOV, h, omega_c, x[OMEGA], c[THR_TRIM], 0.0, False, hold_t,
@@ -275,6 +415,7 @@ def cascade(
     out[OUT_PHI_REF], out[OUT_THETA_REF] = phi_ref, theta_ref
     out[OUT_VN], out[OUT_VE], out[OUT_VD] = v_n, v_e, v_d
     out[OUT_OMEGA_C] = omega_c
+    out[OUT_PSI_REF], out[OUT_PSI_RATE], out[OUT_SPIN_S] = heading, rate_ff, spin_s
 
 
 def autopilot_step(
@@ -287,12 +428,13 @@ def autopilot_step(
     x: np.ndarray | list[float],
     m_a: int = 1,
     sticks_man: Sticks | None = None,
-    stuck_col: float | None = None,
+    stuck: StuckServo | None = None,
 ) -> Sticks:
     """One tick (Ts = h_s): the inputs δ for the FSM output and the state ``x``.
 
     With m_a = 0 the pilot's ``sticks_man`` pass through and every loop tracks them. With
-    ``stuck_col`` (the collective servo found stuck there) the vehicle flies on rotor speed. The
+    ``stuck`` (a servo found stuck) the vehicle flies on rotor speed (the collective) or spins and
+    steers with the other cyclic axis (a cyclic). The
     attitude references computed are left in ``state.phi_ref``, ``state.theta_ref``,
     ``state.psi_ref``, the body velocity rotated to NED in ``state.v_n``, ``state.v_e``,
     ``state.v_d`` (the vehicle's report to the FSM uses the same rotation), Ω_c in ``state.omega_c``.
@@ -300,7 +442,7 @@ def autopilot_step(
     The tick is :func:`begin_tick`, :func:`cascade` and :func:`end_tick`; the closed loop calls
     the three itself, so that the compiled cascade hands its output to the plant without Python.
     """
-    held = begin_tick(config, state, psi_fsm, v_fsm[2], m0, m_a, sticks_man, stuck_col)
+    held = begin_tick(config, state, psi_fsm, v_fsm[2], m0, m_a, sticks_man, stuck)
     if not isinstance(x, np.ndarray):
         x = np.asarray(x, dtype=np.float64)
     cascade(
@@ -319,12 +461,15 @@ def begin_tick(
     m0: int,
     m_a: int,
     sticks_man: Sticks | None,
-    stuck_col: float | None,
+    stuck: StuckServo | None,
     reset: bool = False,
 ) -> Sticks:
     """The tick before the cascade: the gains scheduled for ``m0``, the hold mode chosen (left in
     ``state.hold``); returns the sticks the cascade holds (the pilot's, the ground's, or the
-    ground's with the stuck collective).
+    ground's with the stuck servo's position).
+
+    A stuck collective flies on rotor speed, a stuck δ_lat spins on δ_lon (SPIN_ON_LON), a stuck
+    δ_lon on δ_lat; a stuck pedal or throttle changes no loop (the FSM lands).
 
     ``reset``: the FSM has just put its reference where the vehicle is (a safe landing's Hover).
     For this tick every loop tracks the sticks last applied, as after the pilot's sticks, and the
@@ -345,10 +490,10 @@ def begin_tick(
         hold, held = MANUAL, state.applied()
     elif m0 in GROUND_MODES:
         hold, held = GROUND_HOLD, config.ground
-    elif stuck_col is not None:
-        hold, held = FLY_ON_ROTOR_SPEED, config.ground._replace(col=stuck_col)
-        if state.hold != FLY_ON_ROTOR_SPEED:
-            _hand_collective_to_rotor_speed(state, stuck_col)
+    elif stuck is not None and stuck.channel in _STUCK_MODES:
+        hold, held = _STUCK_MODES[stuck.channel], config.ground._replace(**{stuck.channel: stuck.position})
+        if hold == FLY_ON_ROTOR_SPEED and state.hold != FLY_ON_ROTOR_SPEED:
+            _hand_collective_to_rotor_speed(state, stuck.position)
     else:
         hold, held = FLY, config.ground
     state.hold = hold
@@ -362,9 +507,13 @@ def end_tick(state: AutopilotState, psi_fsm: float, v_d_fsm: float) -> None:
     """The tick after the cascade: its output into ``state``'s fields; ψ_fsm and v_fsm,d kept
     for the next tick's feed-forward."""
     (_, _, _, _, _, state.phi_ref, state.theta_ref, state.v_n, state.v_e, state.v_d,
-     state.omega_c) = state.out.tolist()
-    state.psi_fsm = state.psi_ref = psi_fsm
+     state.omega_c, state.psi_ref, _, _) = state.out.tolist()
+    state.psi_fsm = psi_fsm
     state.v_d_fsm = v_d_fsm
+
+
+_STUCK_MODES = {"col": FLY_ON_ROTOR_SPEED, "lat": SPIN_ON_LON, "lon": SPIN_ON_LAT}
+"""The hold mode flown with each servo that has one."""
 
 
 def _hand_collective_to_rotor_speed(state: AutopilotState, stuck_col: float) -> None:

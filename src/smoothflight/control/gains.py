@@ -1,10 +1,13 @@
-"""The autopilot's parameters as data: ``data/gains.yaml``, ``data/rotor_speed.yaml`` ↔ ``AutopilotConfig``.
+"""The autopilot's parameters as data: ``data/gains.yaml``, ``data/rotor_speed.yaml``,
+``data/spin.yaml`` ↔ ``AutopilotConfig``.
 
 ``gains.yaml`` holds the gain sets (one PidGains per loop), which set each flight mode uses, the
 transition time, the output limits and anti-windup constants, the hover trim and the design
 inputs it was generated from (``python -m smoothflight.control.design`` rewrites it).
 ``rotor_speed.yaml`` holds the climb loop flown on rotor speed when the collective is stuck (its
-gains, Ω_c range and feed-forward, with their derivation), outside the generated file.
+gains, Ω_c range and feed-forward, with their derivation), outside the generated file;
+``spin.yaml`` the spin flown when a cyclic is stuck (its rates and gains; the rate loops'
+feed-forward uses the design model's K_roll and K_pitch from ``gains.yaml``).
 """
 
 from __future__ import annotations
@@ -14,7 +17,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from smoothflight.control.autopilot import LOOPS, AutopilotConfig, RotorSpeedClimb, Trim
+from smoothflight.control.autopilot import LOOPS, AutopilotConfig, RotorSpeedClimb, SpinSteering, Trim
 from smoothflight.control.manual import Sticks
 from smoothflight.control.pid import ControlError, PidGains, PidLimits, check_gains, check_limits
 from smoothflight.control.schedule import MODE_NAMES, GainTable
@@ -22,6 +25,7 @@ from smoothflight.user_files import read_parameter_file
 
 GAINS_FILE = "gains.yaml"
 ROTOR_SPEED_FILE = "rotor_speed.yaml"
+SPIN_FILE = "spin.yaml"
 
 
 def _number(source: str, item: str, value: Any) -> float:
@@ -68,6 +72,11 @@ LIMIT_KEYS = ("u_min", "u_max", "tt_s")
 ROTOR_SPEED_KEYS = (
     "gains", "limits", "per_climb_radps_per_mps", "per_climb_accel_radps_per_mps2", "climb_accel_ff_max_mps2",
 )
+SPIN_KEYS = (
+    "spin_rate_radps", "spin_accel_radps2", "blend_s", "tilt_gain_per_s", "velocity_gain_per_s",
+    "position_gain_per_s", "direction_margin_radps", "direction", "rate_gains", "rate_limits",
+)
+DESIGN_RATE_KEYS = ("k_roll_radps", "k_pitch_radps")
 
 
 def _gains(source: str, item: str, value: Any) -> PidGains:
@@ -100,9 +109,54 @@ def rotor_speed_from_dict(data: Any, source: str, h_s: float, omega_nom: float) 
     return RotorSpeedClimb(_gains(source, "gains", top["gains"]), limits, *feed)
 
 
-def config_from_dict(data: Any, source: str, rotor_speed: Any, rotor_speed_source: str) -> AutopilotConfig:
-    """An AutopilotConfig from the parsed ``gains.yaml`` (``data``) and ``rotor_speed.yaml``;
-    ControlError names the file, the item and the rule."""
+def _positive(source: str, item: str, value: Any) -> float:
+    number = _number(source, item, value)
+    if not (math.isfinite(number) and number > 0.0):
+        raise ControlError(source, f"must be a finite number > 0, got {value!r}", item)
+    return number
+
+
+def design_rates(data: Any, source: str) -> tuple[float, float]:
+    """K_roll, K_pitch (steady rate per unit stick) from ``gains.yaml``'s design model."""
+    design = data.get("design") if isinstance(data, Mapping) else None
+    model = design.get("model") if isinstance(design, Mapping) else None
+    if not isinstance(model, Mapping):
+        raise ControlError(source, "must be a mapping holding the design model", "design.model")
+    missing = [k for k in DESIGN_RATE_KEYS if k not in model]
+    if missing:
+        raise ControlError(source, f"missing {', '.join(missing)}", "design.model")
+    roll, pitch = (_positive(source, f"design.model.{k}", model[k]) for k in DESIGN_RATE_KEYS)
+    return roll, pitch
+
+
+def spin_from_dict(data: Any, source: str, h_s: float, k_roll: float, k_pitch: float) -> SpinSteering:
+    """The spin flown with a cyclic stuck from the parsed ``spin.yaml``; ControlError names
+    ``source``, the item and the rule. Every rate, time and gain must be finite and positive."""
+    top = _mapping(source, "", data, SPIN_KEYS)
+    rate, accel, blend, tilt, velocity, position, margin = (
+        _positive(source, k, top[k]) for k in SPIN_KEYS[:7]
+    )
+    direction = _number(source, "direction", top["direction"])
+    if direction not in (1.0, -1.0):
+        rule = f"must be 1 or -1 (the sign of the spin's yaw rate), got {top['direction']!r}"
+        raise ControlError(source, rule, "direction")
+    rate_gains = _gains(source, "rate_gains", top["rate_gains"])
+    if rate_gains.kp < 0.0:
+        raise ControlError(
+            source, f"Kp must be ≥ 0 (a rate loop damps), got {rate_gains.kp!r}", "rate_gains"
+        )
+    rate_limits = _limits(source, "rate_limits", top["rate_limits"], h_s)
+    return SpinSteering(
+        rate, accel, direction, margin, blend, tilt, velocity, position, k_roll, k_pitch, rate_gains,
+        rate_limits,
+    )
+
+
+def config_from_dict(
+    data: Any, source: str, rotor_speed: Any, rotor_speed_source: str, spin: Any, spin_source: str
+) -> AutopilotConfig:
+    """An AutopilotConfig from the parsed ``gains.yaml`` (``data``), ``rotor_speed.yaml`` and
+    ``spin.yaml``; ControlError names the file, the item and the rule."""
     top = _mapping(source, "", data, TOP_KEYS)
     h_s = _number(source, "sample_time_s", top["sample_time_s"])
     if not (math.isfinite(h_s) and h_s > 0.0):
@@ -140,15 +194,19 @@ def config_from_dict(data: Any, source: str, rotor_speed: Any, rotor_speed_sourc
         g_mps2=_number(source, "gravity_m_s2", top["gravity_m_s2"]),
         yaw_rate_ff_max_radps=_number(source, "yaw_rate_ff_max_radps", top["yaw_rate_ff_max_radps"]),
         rotor_speed=rotor_speed_from_dict(rotor_speed, rotor_speed_source, h_s, trim.omega_radps),
+        spin=spin_from_dict(spin, spin_source, h_s, *design_rates(top, source)),
     )
 
 
 def load_config(
-    path: str | Path | None = None, rotor_speed_path: str | Path | None = None
+    path: str | Path | None = None,
+    rotor_speed_path: str | Path | None = None,
+    spin_path: str | Path | None = None,
 ) -> AutopilotConfig:
-    """The packaged ``data/gains.yaml`` and ``data/rotor_speed.yaml`` (or the files at ``path`` and
-    ``rotor_speed_path``) as an AutopilotConfig."""
+    """The packaged ``data/gains.yaml``, ``data/rotor_speed.yaml`` and ``data/spin.yaml`` (or the
+    files at ``path``, ``rotor_speed_path`` and ``spin_path``) as an AutopilotConfig."""
     return config_from_dict(
         *read_parameter_file(path, GAINS_FILE, ControlError),
         *read_parameter_file(rotor_speed_path, ROTOR_SPEED_FILE, ControlError),
+        *read_parameter_file(spin_path, SPIN_FILE, ControlError),
     )

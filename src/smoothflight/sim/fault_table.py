@@ -19,6 +19,7 @@ table in Markdown (docs/faults.md).
 from __future__ import annotations
 
 import argparse
+import functools
 import hashlib
 import json
 import math
@@ -33,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from smoothflight.atomic import atomic_write_text
+from smoothflight.control.gains import load_config
 from smoothflight.formats import load_mission
 from smoothflight.plant.gusts import Gust, GustShape
 from smoothflight.sim.configurations import configuration
@@ -99,6 +101,18 @@ def _bias(start_s: float, *offsets: tuple[str, float]) -> Faults:
     return Faults(bias=StateBias(offsets, start_s))
 
 
+@functools.cache
+def _trim_stick(channel: str) -> float:
+    return float(getattr(load_config().trim.sticks, channel))
+
+
+def _stuck_off_trim(channel: str, offset: float) -> Callable[[float, int], Faults]:
+    """The servo stuck at ``offset`` from its hover trim (the autopilot's, data/gains.yaml)."""
+    def build(start_s: float, seed: int) -> Faults:
+        return Faults(stuck=(StuckActuator(channel, start_s, _trim_stick(channel) + offset),))
+    return build
+
+
 def _noise(scale: float) -> Faults:
     """σ 5 cm, 5 cm/s, 0.5°, 1°/s (a good GPS/INS solution) times ``scale``."""
     noise = StateNoise(0.05 * scale, 0.05 * scale, math.radians(0.5 * scale), math.radians(scale))
@@ -120,6 +134,10 @@ CASES = (
     FaultCase("stuck actuator", "δ_col held", lambda t, s: Faults(stuck=(StuckActuator("col", t),))),
     FaultCase("stuck actuator", "δ_lon held", lambda t, s: Faults(stuck=(StuckActuator("lon", t),))),
     FaultCase("stuck actuator", "δ_lat held", lambda t, s: Faults(stuck=(StuckActuator("lat", t),))),
+    FaultCase("stuck actuator", "δ_lon at trim + 0.25", _stuck_off_trim("lon", 0.25)),
+    FaultCase("stuck actuator", "δ_lon at trim − 0.25", _stuck_off_trim("lon", -0.25)),
+    FaultCase("stuck actuator", "δ_lat at trim + 0.25", _stuck_off_trim("lat", 0.25)),
+    FaultCase("stuck actuator", "δ_lat at trim − 0.25", _stuck_off_trim("lat", -0.25)),
     FaultCase("stuck actuator", "δ_ped held", lambda t, s: Faults(stuck=(StuckActuator("ped", t),))),
     FaultCase("power loss", "to 80 %", lambda t, s: Faults(power_loss=PowerLoss(t, 0.8))),
     FaultCase("power loss", "to 60 %", lambda t, s: Faults(power_loss=PowerLoss(t, 0.6))),

@@ -14,12 +14,15 @@ got — and trips on the first of:
   of the fault table leaves one off by anything; with 0.05 a cyclic stuck near trim tripped
   4.9–13.8 s after the fault, 0.02 trips 1.1–2.8 s sooner).
 
-It is armed in Takeoff, Hover and WP_follow, the states a safe landing acts on; once tripped the
+It is armed in Takeoff, Hover and WP_follow, the states a safe landing acts on, and its servo check
+in WP_land and Descent as well: the FSM lands on there, but the autopilot must learn of a stuck
+servo to fly around it (a δ_lat stuck in the last landing, unseen, drifted 20 m). Once tripped the
 loop keeps sending the reason (``VehicleReport.safe_landing``), and what the trip means for the
-flight: a stuck collective (``stuck_col``: the autopilot flies the height on rotor speed) or a
-stuck cyclic (``cannot_hold``: the vehicle cannot hold its position, the FSM lands without the
-hold). The simulator's ``Envelope`` stays the judge of the true state: it ends a run the monitor
-could not save.
+flight: the servo found stuck and where (``stuck``: the autopilot flies the height on rotor speed
+for the collective, spins and steers with the other axis for a cyclic) and, for a cyclic,
+``cannot_hold``: the vehicle cannot hold its position, the FSM lands without the hold. The
+simulator's ``Envelope`` stays the judge of the true state: it ends a run the monitor could not
+save.
 """
 
 from __future__ import annotations
@@ -27,13 +30,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from smoothflight.control.autopilot import StuckServo
 from smoothflight.control.manual import Sticks
 from smoothflight.fsm import Mode, Outputs
 from smoothflight.plant import state as st
 
-COL = Sticks._fields.index("col")
 CYCLIC = frozenset({Sticks._fields.index("lon"), Sticks._fields.index("lat")})
 ARMED_MODES = frozenset({int(Mode.TAKEOFF), int(Mode.HOVER), int(Mode.WP_FOLLOW)})
+SERVO_ARMED_MODES = ARMED_MODES | {int(Mode.WP_LAND), int(Mode.DESCENT)}
 _X, _Y, _Z, _PHI, _THETA, _OMEGA = st.X, st.Y, st.Z, st.PHI, st.THETA, st.OMEGA
 
 
@@ -51,15 +55,15 @@ class HealthLimits:
 class HealthState:
     """Ticks each persistent condition has held so far, and the ticks that make it persistent."""
 
-    __slots__ = ("actuator_ticks", "cannot_hold", "persistent_ticks", "rotor_ticks", "stuck_col")
+    __slots__ = ("actuator_ticks", "cannot_hold", "persistent_ticks", "rotor_ticks", "stuck")
 
     def __init__(self, limits: HealthLimits, ts: float) -> None:
         self.persistent_ticks = math.ceil(limits.persistence_s / ts - 1e-9)
         self.rotor_ticks = 0
         self.actuator_ticks = [0] * len(Sticks._fields)
-        self.stuck_col: float | None = None
-        """Where the collective servo was when the monitor found it off its command (the
-        autopilot then flies the height on rotor speed); None while it follows."""
+        self.stuck: StuckServo | None = None
+        """The servo the monitor found off its command, and where it was then (the autopilot
+        flies around it); None while every servo follows."""
         self.cannot_hold = False
         """A cyclic servo found off its command: the vehicle cannot hold its position, and the
         FSM's safe landing descends without the hold."""
@@ -80,32 +84,32 @@ def health_step(
     ``commanded`` and ``delivered`` are the autopilot's δ and the servos' positions; None for both
     when no actuator fault is injected (the servos then follow exactly, nothing to compare)."""
     x_fsm, y_fsm, z_fsm, _, _, _, _, m0 = out
-    if m0 not in ARMED_MODES:
+    if m0 not in SERVO_ARMED_MODES:
         return ""
-    # Every tick of the flight runs this: the state's indices are module constants, not lookups.
-    dx, dy, dz = seen[_X] - x_fsm, seen[_Y] - y_fsm, seen[_Z] + offset_m - z_fsm
-    distance = math.sqrt(dx * dx + dy * dy + dz * dz)
-    if distance > limits.max_distance_m:
-        return f"{distance:.1f} m from the reference (limit {limits.max_distance_m:g} m)"
-    phi, theta = seen[_PHI], seen[_THETA]
-    tilt = -phi if phi < 0.0 else phi
-    if theta > tilt or -theta > tilt:
-        tilt = -theta if theta < 0.0 else theta
-    if tilt > limits.max_tilt_rad:
-        return f"tilt {math.degrees(tilt):.1f} deg (limit {math.degrees(limits.max_tilt_rad):g} deg)"
     persistent = state.persistent_ticks
-    ratio = seen[_OMEGA] / omega_nom
-    state.rotor_ticks = state.rotor_ticks + 1 if ratio < limits.min_rotor_speed_ratio else 0
-    if state.rotor_ticks >= persistent:
-        return (f"rotor speed {ratio:.3f} of nominal for {limits.persistence_s:g} s "
-                f"(limit {limits.min_rotor_speed_ratio:g})")
+    if m0 in ARMED_MODES:
+        # Every tick of the flight runs this: the state's indices are module constants, not lookups.
+        dx, dy, dz = seen[_X] - x_fsm, seen[_Y] - y_fsm, seen[_Z] + offset_m - z_fsm
+        distance = math.sqrt(dx * dx + dy * dy + dz * dz)
+        if distance > limits.max_distance_m:
+            return f"{distance:.1f} m from the reference (limit {limits.max_distance_m:g} m)"
+        phi, theta = seen[_PHI], seen[_THETA]
+        tilt = -phi if phi < 0.0 else phi
+        if theta > tilt or -theta > tilt:
+            tilt = -theta if theta < 0.0 else theta
+        if tilt > limits.max_tilt_rad:
+            return f"tilt {math.degrees(tilt):.1f} deg (limit {math.degrees(limits.max_tilt_rad):g} deg)"
+        ratio = seen[_OMEGA] / omega_nom
+        state.rotor_ticks = state.rotor_ticks + 1 if ratio < limits.min_rotor_speed_ratio else 0
+        if state.rotor_ticks >= persistent:
+            return (f"rotor speed {ratio:.3f} of nominal for {limits.persistence_s:g} s "
+                    f"(limit {limits.min_rotor_speed_ratio:g})")
     if delivered is not commanded:
         for j, (cmd, got) in enumerate(zip(commanded, delivered, strict=True)):
             error = abs(max(-1.0, min(1.0, cmd)) - got)
             state.actuator_ticks[j] = state.actuator_ticks[j] + 1 if error > limits.max_actuator_error else 0
             if state.actuator_ticks[j] >= persistent:
-                if j == COL:
-                    state.stuck_col = got
+                state.stuck = StuckServo(Sticks._fields[j], got)
                 state.cannot_hold = j in CYCLIC
                 return (f"servo d_{Sticks._fields[j]} {error:.2f} from its command for "
                         f"{limits.persistence_s:g} s")

@@ -35,7 +35,8 @@ from smoothflight.errors import SmoothflightError
 from smoothflight.plant.state import STATE_NAMES
 
 TICK_COLUMNS = ("t", "m0", "m_a", "contact")
-"""Time (s), FSM mode m₀, the pilot's switch m_a, plant ground contact (1 = skids on the ground)."""
+"""Time (s), FSM mode m₀, the pilot's switch m_a, plant ground contact (1 = skids on the ground, or
+met it in the tick before)."""
 REFERENCE_COLUMNS = (
     "x_fsm", "y_fsm", "z_fsm", "vx_fsm", "vy_fsm", "vz_fsm", "psi_fsm", "phi_ref", "theta_ref",
 )

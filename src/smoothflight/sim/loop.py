@@ -52,7 +52,7 @@ from smoothflight.fsm.rejoin import rejoin_time_bound_s
 from smoothflight.native import entry
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
-from smoothflight.plant.integrate import MAX_STEP_S, ON_GROUND
+from smoothflight.plant.integrate import MAX_STEP_S, ON_GROUND, TOUCHDOWN
 from smoothflight.plant.trim import MAX_TRIM_SPEED_MPS
 from smoothflight.plant.wind import TurningWind, wind_series
 from smoothflight.sim import faults as flt
@@ -391,7 +391,7 @@ def fly(
             sticks_man = ap.applied()  # the pilot takes over holding the sticks where they were
         if pacing_samples is not None:
             c0 = time.thread_time_ns()
-        held = begin_tick(config, ap, psi_fsm, vz_fsm, m0, m_a, sticks_man, health_state.stuck_col, reset)
+        held = begin_tick(config, ap, psi_fsm, vz_fsm, m0, m_a, sticks_man, health_state.stuck, reset)
         seen = x if xc is xs else np.asarray(xc, dtype=np.float64)
         plant_params = p if k < k_lost else p_lost
         commanded = delivered = None
@@ -446,7 +446,9 @@ def fly(
         reset = fsm.aborted and not aborted and out.m0 == HOVER_MODE
         if pacing_samples is not None:
             pacing_samples.append((c1 - c0 + time.thread_time_ns() - c2) / 1000.0)
-        contact = 1 if flags & ON_GROUND else 0
+        # Skids that met the ground in this tick report it, though the rotor may have lifted the
+        # vehicle the plant set down by some µm before the tick's end.
+        contact = 1 if flags & (ON_GROUND | TOUCHDOWN) else 0
         if pacing_samples is not None:
             late = time.perf_counter() - (wall0 + (k + 1) * ts)
             if late > 0.0:
