@@ -104,12 +104,17 @@ def test_the_rotor_speed_loop_loads_with_omega_nom_inside_its_range(rotor_speed)
     ],
 )
 def test_a_bad_rotor_speed_file_names_the_item_and_rule(tmp_path, rotor_speed, edit, item, rule):
-    data = copy.deepcopy(rotor_speed)
+    assert_refused(tmp_path / "rotor_speed.yaml", rotor_speed, edit, "rotor_speed_path", item, rule)
+
+
+def assert_refused(path, data, edit, keyword, item, rule):
+    """``data`` edited, written to ``path`` and loaded as ``keyword``: one line naming the file, the
+    item (if any) and the rule."""
+    data = copy.deepcopy(data)
     edit(data)
-    path = tmp_path / "rotor_speed.yaml"
     path.write_text(yaml.safe_dump(data))
     with pytest.raises(ControlError) as info:
-        load_config(rotor_speed_path=path)
+        load_config(**{keyword: path})
     message = str(info.value)
     assert message.startswith(str(path)) and rule in message and "\n" not in message
     if item:
@@ -147,16 +152,7 @@ def test_the_spin_loads_with_the_design_models_rate_gains(shipped, spin):
     ],
 )
 def test_a_bad_spin_file_names_the_item_and_rule(tmp_path, spin, edit, item, rule):
-    data = copy.deepcopy(spin)
-    edit(data)
-    path = tmp_path / "spin.yaml"
-    path.write_text(yaml.safe_dump(data))
-    with pytest.raises(ControlError) as info:
-        load_config(spin_path=path)
-    message = str(info.value)
-    assert message.startswith(str(path)) and rule in message and "\n" not in message
-    if item:
-        assert f": {item}: " in message
+    assert_refused(tmp_path / "spin.yaml", spin, edit, "spin_path", item, rule)
 
 
 def test_a_gains_file_without_the_design_models_roll_rate_is_refused(tmp_path, shipped):

@@ -34,8 +34,9 @@ circle (radius rate / spin rate) instead of grow (docs/faults.md derives it):
     rate_roll,    p_c − p, q_c − q → δ_lat, δ_lon         (PI, the model's 1/K_att p_c feed-forward;
     rate_pitch                                            blended in from the attitude loop's δ)
     heading       ψ_ref turning at the spin rate in place of ψ_fsm, from the heading reference and
-                  rate last flown at spin_accel_radps2, the way the main rotor's torque turns the
-                  fuselage (the tail rotor does less)
+                  rate last flown at spin_accel_radps2; the way the main rotor's torque turns the
+                  fuselage (the tail rotor does less) unless the other leaves a stuck δ_lon less
+                  to circle out (``_spin_direction``)
 
 Bumpless transfer (Fig. 2): when the pilot has the sticks (m_a = 0), or on the ground before
 takeoff (Off, Ground, Runup: the ground sticks), every loop tracks: the actuator loops follow the
@@ -275,10 +276,10 @@ _CASCADE_SIGNATURE = (
 
 @njit(cache=True, inline="always")
 def _spin_direction(c, spin_lon, hold_lon, hold_lat):
-    """The spin's sign. Spinning a fuselage rolled φ_trim (pitched θ_trim) asks a pitch rate
-    ψ̇ sin φ_trim (a roll rate −ψ̇ sin θ_trim) of the axis that is stuck, and what it has is
-    K (δ − trim): the tilt circles out the difference. The configured way, unless the other
-    leaves a rate smaller by the margin."""
+    """The spin's sign. Spinning a fuselage rolled φ_trim and pitched θ_trim asks the pitch axis for
+    ψ̇ sin φ_trim and the roll axis for −ψ̇ sin θ_trim; the stuck one has K (δ − trim) instead,
+    and the tilt circles out the difference. The configured way, unless the other way leaves a
+    difference smaller by the margin."""
     if spin_lon:
         stuck = c[K_ROLL] * (hold_lat - c[LAT_TRIM])
         asked = -c[SPIN_RATE] * math.sin(c[THETA_TRIM])
@@ -355,12 +356,10 @@ def cascade(
         a_e = kv * (kx * (x_e - x[Y]) + v_e_fsm - v_e)
         phi_ref = c[PHI_TRIM] + (cp * a_e - sp * a_n) / g
         theta_ref = c[THETA_TRIM] - (cp * a_n + sp * a_e) / g
-        # The thrust's horizontal direction per unit of thrust, its error from what the acceleration
-        # command and the trim tilt ask, in the heading frame (forward, right).
-        t_n = -(cf * st * cp + sf * sp)
-        t_e = sf * cp - cf * st * sp
-        e_fwd = cp * t_n + sp * t_e - (cp * a_n + sp * a_e) / g + math.sin(c[THETA_TRIM])
-        e_right = cp * t_e - sp * t_n - (cp * a_e - sp * a_n) / g - math.sin(c[PHI_TRIM])
+        # The thrust's horizontal direction per unit of thrust in the heading frame (forward, right)
+        # is (−cos φ sin θ, sin φ); its error from what the acceleration command and the trim tilt ask:
+        e_fwd = -cf * st - (cp * a_n + sp * a_e) / g + math.sin(c[THETA_TRIM])
+        e_right = sf - (cp * a_e - sp * a_n) / g - math.sin(c[PHI_TRIM])
         # Exactly, ṫ_fwd = ψ̇ t_right − cos θ q + sin φ sin θ p and ṫ_right = −ψ̇ t_fwd + cos φ p:
         # these rates make ė = −k e of the working axis's component (the trim tilt turns with ψ).
         q_c = (psi_dot * math.sin(c[PHI_TRIM]) + c[TILT_GAIN] * e_fwd + sf * st * p) / ct
