@@ -75,3 +75,25 @@ def test_raw_bytes_and_text_after_a_valid_prefix(tmp_path, name):
         read(name, tmp_path / name, prefix.encode() + tail)
 
     check()
+
+
+@pytest.mark.parametrize(
+    ("name", "place"),
+    [
+        ("xcell.yaml", ("gravity_m_s2", "value")),
+        ("gains.yaml", ("transition_s",)),
+        ("sensors.yaml", ("imu", "rate_hz")),
+    ],
+)
+def test_an_integer_too_large_for_a_float_is_refused_in_one_line(tmp_path, name, place):
+    # The fuzzer's find: 10**400 written out is a YAML int, and float() of it raised OverflowError.
+    document = shipped(name)
+    parent = document
+    for key in place[:-1]:
+        parent = parent[key]
+    parent[place[-1]] = 10**400
+    path = tmp_path / name
+    path.write_text(yaml.safe_dump(document), encoding="utf-8")
+    with pytest.raises(SmoothflightError, match="integer too large for a float") as info:
+        LOADERS[name](path)
+    assert str(info.value).startswith(f"{path}: ") and "\n" not in str(info.value)

@@ -7,13 +7,16 @@ class SmoothflightError(Exception):
 
 class RuleError(SmoothflightError):
     """An input that breaks a rule, reported as ``source: item: rule`` (item left out when the
-    whole source is at fault). Each layer's input errors are subclasses of this one."""
+    whole source is at fault). Each layer's input errors are subclasses of this one. An item that
+    holds a line break or another unprintable character (a key read from the user's file) is
+    shown as its repr, so the message stays one line."""
 
     def __init__(self, source: str, rule: str, item: str | None = None) -> None:
         self.source = source
         self.item = item
         self.rule = rule
-        where = f"{source}: {item}: " if item else f"{source}: "
+        shown = item if item is None or item.isprintable() else repr(item)
+        where = f"{source}: {shown}: " if item else f"{source}: "
         super().__init__(where + rule)
 
 

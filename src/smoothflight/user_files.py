@@ -8,6 +8,7 @@ layer's terms.
 from __future__ import annotations
 
 import re
+import reprlib
 from importlib import resources
 from pathlib import Path
 
@@ -121,3 +122,15 @@ def read_parameter_file(path: str | Path | None, packaged: str, error: type[Rule
         source = str(path)
         text = read_user_text(path, error, "parameter file", MAX_PARAMETER_FILE_BYTES)
     return parse_strict_yaml(text, source, error), source
+
+
+def parameter_float(value: object, source: str, item: str, error: type[RuleError]) -> float:
+    """A parameter file's number as a float, or ``error`` naming ``source`` and ``item``: a bool or
+    a non-number is refused, and so is an integer beyond the float range (YAML reads 1e400 as inf,
+    but an integer written out in 400 digits stays an int that ``float`` cannot take)."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise error(source, f"must be a number, got {reprlib.repr(value)}", item)
+    try:
+        return float(value)
+    except OverflowError:
+        raise error(source, "must be a number, got an integer too large for a float", item) from None

@@ -46,7 +46,10 @@ def test_sample_noise_follows_density():
         (lambda d: d["magnetometer"].update(rate_hz=7.0), "magnetometer.rate_hz", "whole number"),
         (lambda d: d["gps"].update(latency_s=0.015), "gps.latency_s", "whole number"),
         (lambda d: d["sonar"].update(range_max_m=0.1), "sonar.range_max_m", "greater than"),
-        (lambda d: d["imu"].update(gyro_bias_turn_on_rad_s="big"), "imu.gyro_bias_turn_on_rad_s", "finite"),
+        (
+            lambda d: d["imu"].update(gyro_bias_turn_on_rad_s="big"), "imu.gyro_bias_turn_on_rad_s",
+            "must be a number",
+        ),
         (lambda d: d.pop("sonar"), "sonar", "missing section"),
         (lambda d: d.update(lidar={}), "lidar", "unknown section"),
     ],

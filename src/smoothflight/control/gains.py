@@ -21,7 +21,7 @@ from smoothflight.control.autopilot import LOOPS, AutopilotConfig, RotorSpeedCli
 from smoothflight.control.manual import Sticks
 from smoothflight.control.pid import ControlError, PidGains, PidLimits, check_gains, check_limits
 from smoothflight.control.schedule import MODE_NAMES, GainTable
-from smoothflight.user_files import read_parameter_file
+from smoothflight.user_files import parameter_float, read_parameter_file
 
 GAINS_FILE = "gains.yaml"
 ROTOR_SPEED_FILE = "rotor_speed.yaml"
@@ -29,9 +29,7 @@ SPIN_FILE = "spin.yaml"
 
 
 def _number(source: str, item: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ControlError(source, f"must be a number, got {value!r}", item)
-    return float(value)
+    return parameter_float(value, source, item, ControlError)
 
 
 def _mapping(source: str, item: str, value: Any, keys: tuple[str, ...]) -> Mapping[str, Any]:

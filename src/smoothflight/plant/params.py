@@ -17,7 +17,7 @@ import numpy as np
 
 from smoothflight.plant.errors import PlantError
 from smoothflight.plant.rotor import inflow_bound
-from smoothflight.user_files import read_parameter_file
+from smoothflight.user_files import parameter_float, read_parameter_file
 
 
 @dataclass(frozen=True)
@@ -145,10 +145,7 @@ def load_params(path: str | Path | None = None) -> XCellParams:
             raise PlantError(source, "unknown parameter", str(name))
         if not isinstance(entry, dict) or "value" not in entry or "source" not in entry:
             raise PlantError(source, "entry must be {value: number, source: text}", name)
-        value = entry["value"]
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise PlantError(source, "value must be a number", name)
-        values[name] = float(value)
+        values[name] = parameter_float(entry["value"], source, name, PlantError)
     missing = [name for name in FIELD_NAMES if name not in values]
     if missing:
         raise PlantError(source, "missing parameter", missing[0])

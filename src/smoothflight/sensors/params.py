@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from smoothflight.errors import RuleError
-from smoothflight.user_files import read_parameter_file
+from smoothflight.user_files import parameter_float, read_parameter_file
 
 RATIO_TOLERANCE = 1e-9
 """How close ``rate_imu / rate`` and ``latency * rate_imu`` must be to whole numbers."""
@@ -145,13 +145,13 @@ def read_section(source: str, name: str, data: Any, cls: type, positive: tuple[s
     for key in expected:
         if key not in data:
             raise ParameterFileError(source, "missing", f"{name}.{key}")
-        value = data[key]
-        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        value = parameter_float(data[key], source, f"{name}.{key}", ParameterFileError)
+        if not math.isfinite(value):
             raise ParameterFileError(source, f"must be a finite number, got {value!r}", f"{name}.{key}")
         if value < 0 or (key in positive and value == 0):
             bound = "> 0" if key in positive else ">= 0"
             raise ParameterFileError(source, f"must be {bound}, got {value!r}", f"{name}.{key}")
-        values[key] = float(value)
+        values[key] = value
     return cls(**values)
 
 
