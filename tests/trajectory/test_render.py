@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -35,12 +37,21 @@ def _kinks(segment, u0: float, u1: float) -> list[float]:
     return sorted(points)
 
 
-def _curve_length(segment, u0: float, u1: float) -> float:
-    value, _ = quad(
-        lambda u: seg.speed_norm(segment, u), u0, u1, epsabs=1e-14, epsrel=1e-13, limit=200,
-        points=_kinks(segment, u0, u1) or None,
-    )
-    return value
+def _curve_length(segment, u0: float, u1: float, pieces: int = 1) -> float:
+    """∫|p'| du by quad. Where quad warns that roundoff kept it from its tolerance (a random
+    flight's segment once read 2.7e-8 m short of a 100,000-node Gauss-Legendre sum that agrees
+    with the plan to 2e-13 m), the integral is taken again in 64 pieces."""
+    edges = np.linspace(u0, u1, pieces + 1)
+    total = 0.0
+    for a, b in itertools.pairwise(edges):
+        value, *_, warning = quad(
+            lambda u: seg.speed_norm(segment, u), a, b, epsabs=1e-14, epsrel=1e-13, limit=200,
+            points=_kinks(segment, a, b) or None, full_output=1,
+        )
+        if isinstance(warning, str) and pieces == 1:
+            return _curve_length(segment, u0, u1, pieces=64)
+        total += value
+    return total
 
 
 @pytest.mark.parametrize("name", ["circle-10", "circle-50", "square-30", "complex"])
