@@ -114,9 +114,8 @@ def _positive(source: str, item: str, value: Any) -> float:
     return number
 
 
-def design_rates(data: Any, source: str) -> tuple[float, float]:
-    """K_roll, K_pitch (steady rate per unit stick) from ``gains.yaml``'s design model."""
-    design = data.get("design") if isinstance(data, Mapping) else None
+def design_rates(design: Any, source: str) -> tuple[float, float]:
+    """K_roll, K_pitch (steady rate per unit stick) from ``gains.yaml``'s design section."""
     model = design.get("model") if isinstance(design, Mapping) else None
     if not isinstance(model, Mapping):
         raise ControlError(source, "must be a mapping holding the design model", "design.model")
@@ -192,7 +191,7 @@ def config_from_dict(
         g_mps2=_number(source, "gravity_m_s2", top["gravity_m_s2"]),
         yaw_rate_ff_max_radps=_number(source, "yaw_rate_ff_max_radps", top["yaw_rate_ff_max_radps"]),
         rotor_speed=rotor_speed_from_dict(rotor_speed, rotor_speed_source, h_s, trim.omega_radps),
-        spin=spin_from_dict(spin, spin_source, h_s, *design_rates(top, source)),
+        spin=spin_from_dict(spin, spin_source, h_s, *design_rates(top["design"], source)),
     )
 
 

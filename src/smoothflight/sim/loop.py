@@ -447,7 +447,7 @@ def fly(
         if pacing_samples is not None:
             pacing_samples.append((c1 - c0 + time.thread_time_ns() - c2) / 1000.0)
         # Skids that met the ground in this tick report it, though the rotor may have lifted the
-        # vehicle the plant set down by some µm before the tick's end.
+        # vehicle the plant set down by up to a millimetre before the tick's end.
         contact = 1 if flags & (ON_GROUND | TOUCHDOWN) else 0
         if pacing_samples is not None:
             late = time.perf_counter() - (wall0 + (k + 1) * ts)
