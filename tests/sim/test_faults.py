@@ -411,9 +411,11 @@ def test_state_noise_is_flown_through_and_the_flight_stays_deterministic():
 def test_fault_runs_are_bit_identical_across_worker_counts(tmp_path):
     path = tmp_path / "hop.yaml"
     path.write_text(yaml.safe_dump(HOP))
-    jobs = [(str(path), 14, 0), (str(path), 13, 1)]  # state noise; power loss to 40 %
+    index = {case.intensity: k for k, case in enumerate(ft.CASES)}
+    chosen = ("σ 5 cm, 5 cm/s, 0.5°, 1°/s", "to 40 %", "δ_lat at trim − 0.2")  # noise, power, the spin
+    jobs = [(str(path), index[name], seed) for seed, name in enumerate(chosen)]
     alone = [ft.fly_case(job) for job in jobs]
     with ProcessPoolExecutor(2) as pool:
         pooled = list(pool.map(ft.fly_case, jobs))
     assert [r["digest"] for r in alone] == [r["digest"] for r in pooled]
-    assert alone[0]["digest"] != alone[1]["digest"]
+    assert len({r["digest"] for r in alone}) == len(jobs)
