@@ -67,7 +67,7 @@ POS_N, POS_E, VEL_N, VEL_E, ROLL, PITCH, ALT, CLIMB, YAW, GOV = range(len(LOOPS)
 CLIMB_ROTOR, RATE_ROLL, RATE_PITCH = len(LOOPS), len(LOOPS) + 1, len(LOOPS) + 2
 """The rows after the scheduled loops, one gain set each: the climb loop on rotor speed (flown
 with the collective stuck) and the roll and pitch rate loops (flown with a cyclic stuck)."""
-EXTRA_ROWS = 3
+EXTRA_ROWS = RATE_PITCH + 1 - len(LOOPS)
 
 _new = tuple.__new__
 """Builds the Sticks from a tuple without its keyword-parsing ``__new__`` (twice as fast)."""
@@ -87,7 +87,7 @@ is) or with δ_lat (δ_lon held)."""
 (COL_TRIM, LON_TRIM, LAT_TRIM, PED_TRIM, THR_TRIM, PHI_TRIM, THETA_TRIM, OMEGA_C, PED_PER_COL, H, G,
  YAW_RATE_FF_MAX, OMEGA_PER_CLIMB, OMEGA_PER_CLIMB_ACCEL, CLIMB_ACCEL_FF_MAX, SPIN_RATE, SPIN_ACCEL,
  SPIN_DIRECTION, SPIN_MARGIN, SPIN_BLEND, TILT_GAIN, SPIN_VEL_GAIN, SPIN_POS_GAIN, K_ROLL,
- K_PITCH) = range(25)
+ K_PITCH, SIN_PHI_TRIM, SIN_THETA_TRIM) = range(27)
 """The cascade's constants, in the order of ``AutopilotState.constants``."""
 
 (OUT_COL, OUT_LON, OUT_LAT, OUT_PED, OUT_THR, OUT_PHI_REF, OUT_THETA_REF, OUT_VN, OUT_VE, OUT_VD,
@@ -220,7 +220,8 @@ class AutopilotState:
              rotor.per_climb_accel_radps_per_mps2, rotor.climb_accel_ff_max_mps2, spin.spin_rate_radps,
              spin.spin_accel_radps2, spin.direction, spin.direction_margin_radps, spin.blend_s,
              spin.tilt_gain_per_s, spin.velocity_gain_per_s,
-             spin.position_gain_per_s, spin.k_roll_radps, spin.k_pitch_radps),
+             spin.position_gain_per_s, spin.k_roll_radps, spin.k_pitch_radps, math.sin(trim.phi_rad),
+             math.sin(trim.theta_rad)),
             dtype=np.float64,
         )
         self.out = np.zeros(OUT_SPIN_S + 1)
@@ -275,17 +276,17 @@ _CASCADE_SIGNATURE = (
 
 
 @njit(cache=True, inline="always")
-def _spin_direction(c, spin_lon, hold_lon, hold_lat):
+def _spin_direction(c, spin_lon, hold_lon, hold_lat, sin_phi_trim, sin_theta_trim):
     """The spin's sign. Spinning a fuselage rolled φ_trim and pitched θ_trim asks the pitch axis for
     ψ̇ sin φ_trim and the roll axis for −ψ̇ sin θ_trim; the stuck one has K (δ − trim) instead,
     and the tilt circles out the difference. The configured way, unless the other way leaves a
     difference smaller by the margin."""
     if spin_lon:
         stuck = c[K_ROLL] * (hold_lat - c[LAT_TRIM])
-        asked = -c[SPIN_RATE] * math.sin(c[THETA_TRIM])
+        asked = -c[SPIN_RATE] * sin_theta_trim
     else:
         stuck = c[K_PITCH] * (hold_lon - c[LON_TRIM])
-        asked = c[SPIN_RATE] * math.sin(c[PHI_TRIM])
+        asked = c[SPIN_RATE] * sin_phi_trim
     way = c[SPIN_DIRECTION]
     if abs(stuck + way * asked) < abs(stuck - way * asked) - c[SPIN_MARGIN]:
         return -way
@@ -348,6 +349,7 @@ def cascade(
 
     # The rate loops fly only spinning; otherwise they track the attitude loops' δ.
     p_c = q_c = 0.0
+    sin_phi_trim, sin_theta_trim = c[SIN_PHI_TRIM], c[SIN_THETA_TRIM]
     if spinning:
         # A slower P law on velocity and position (the tilt loop closes at the spin rate); the
         # attitude references reported are what it asks.
@@ -358,12 +360,12 @@ def cascade(
         theta_ref = c[THETA_TRIM] - (cp * a_n + sp * a_e) / g
         # The thrust's horizontal direction per unit of thrust in the heading frame (forward, right)
         # is (−cos φ sin θ, sin φ); its error from what the acceleration command and the trim tilt ask:
-        e_fwd = -cf * st - (cp * a_n + sp * a_e) / g + math.sin(c[THETA_TRIM])
-        e_right = sf - (cp * a_e - sp * a_n) / g - math.sin(c[PHI_TRIM])
+        e_fwd = -cf * st - (cp * a_n + sp * a_e) / g + sin_theta_trim
+        e_right = sf - (cp * a_e - sp * a_n) / g - sin_phi_trim
         # Exactly, ṫ_fwd = ψ̇ t_right − cos θ q + sin φ sin θ p and ṫ_right = −ψ̇ t_fwd + cos φ p:
         # these rates make ė = −k e of the working axis's component (the trim tilt turns with ψ).
-        q_c = (psi_dot * math.sin(c[PHI_TRIM]) + c[TILT_GAIN] * e_fwd + sf * st * p) / ct
-        p_c = (-psi_dot * math.sin(c[THETA_TRIM]) - c[TILT_GAIN] * e_right) / cf
+        q_c = (psi_dot * sin_phi_trim + c[TILT_GAIN] * e_fwd + sf * st * p) / ct
+        p_c = (-psi_dot * sin_theta_trim - c[TILT_GAIN] * e_right) / cf
     lat_rate = _loop(pids, gains, limits, RATE_ROLL, h, p_c, p, c[LAT_TRIM] + p_c / c[K_ROLL], 0.0, False,
                      hold_lat if spin_lon else lat, not spin_lat)
     lon_rate = _loop(pids, gains, limits, RATE_PITCH, h, q_c, q, c[LON_TRIM] + q_c / c[K_PITCH], 0.0, False,
@@ -391,7 +393,7 @@ def cascade(
     # the spin rate at the spin acceleration.
     if spinning:
         heading, rate_ff = out[OUT_PSI_REF], out[OUT_PSI_RATE]
-        target = c[SPIN_RATE] * _spin_direction(c, spin_lon, hold_lon, hold_lat)
+        target = c[SPIN_RATE] * _spin_direction(c, spin_lon, hold_lon, hold_lat, sin_phi_trim, sin_theta_trim)
         dr = c[SPIN_ACCEL] * h
         rate_ff = min(max(target, rate_ff - dr), rate_ff + dr)
         heading = wrap_pi(heading + rate_ff * h)
