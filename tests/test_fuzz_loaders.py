@@ -1,4 +1,4 @@
-"""Issue 8 §1: property-based fuzzing of every mission reader and of mission validation. Whatever
+"""Property-based fuzzing of every mission reader and of mission validation. Whatever
 the input, the only exception that may come out is the project's own SmoothflightError (and
 then its message is one line naming the file), and an accepted mission keeps every rule."""
 
@@ -10,7 +10,7 @@ import math
 from pathlib import Path
 
 import yaml
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from smoothflight.errors import MissionError, SmoothflightError
@@ -223,33 +223,97 @@ def near_valid_waypoints(draw) -> list[Waypoint]:
     return points
 
 
-@settings(max_examples=200, deadline=None)
-@given(points=near_valid_waypoints(), limits=st.one_of(st.just(Settings()), limits))
-def test_validation_raises_only_mission_errors_and_accepts_only_valid_missions(points, limits):
-    try:
-        mission = make_mission("fuzz", points, limits)
-        check_turns(mission)
-    except MissionError as error:
-        assert "\n" not in str(error)
-        return
-    # Accepted: the rules §5 and this project state hold (independent re-check of the main ones).
-    assert len(mission.waypoints) >= 2 and mission.waypoints[0].alt == 0.0
-    for point in mission.waypoints:
-        values = (point.x, point.y, point.alt, point.v, point.hover)
-        assert all(math.isfinite(value) for value in values)
-        assert max(abs(point.x), abs(point.y), point.alt) <= MAX_COORDINATE_M
-        assert 0.0 <= point.v <= mission.settings.max_speed_mps and point.alt >= 0.0
+stations = st.floats(-40.0, 40.0)
+heights = st.floats(1.0, 20.0)
+cruise_speeds = st.one_of(st.floats(0.5, 3.0), st.floats(0.5, 10.0))
+hovers = st.one_of(st.just(0.0), st.floats(0.0, 10.0))
 
 
-@settings(max_examples=40, deadline=None)
-@given(points=near_valid_waypoints(), limits=st.one_of(st.just(Settings()), limits))
-def test_a_valid_mission_plans_or_is_refused_by_a_mission_error(points, limits):
+@st.composite
+def valid_waypoints(draw) -> list[Waypoint]:
+    """Built to keep every rule of ``validate`` under the default settings: a ground start, a
+    vertical takeoff, distinct successive positions, no two successive stops, speeds 0 or in
+    (v_ε, max_speed], hovers only at stops, optionally a vertical landing below a stop. Only the
+    turn rule (``check_turns``) and the plan builder's own checks may still refuse one."""
+    x0, y0 = draw(stations), draw(stations)
+    points = [Waypoint(x0, y0, 0.0, 0.0), Waypoint(x0, y0, draw(heights), 0.0, draw(hovers))]
+    for _ in range(draw(st.integers(1, 5))):
+        stop = points[-1].v != 0.0 and draw(st.booleans())
+        point = Waypoint(
+            draw(stations), draw(stations), draw(heights),
+            0.0 if stop else draw(cruise_speeds), draw(hovers) if stop else 0.0,
+        )
+        assume(point.position != points[-1].position)
+        points.append(point)
+    if draw(st.booleans()):
+        if points[-1].v != 0.0:
+            stop = Waypoint(draw(stations), draw(stations), draw(heights), 0.0, draw(hovers))
+            assume(stop.position != points[-1].position)
+            points.append(stop)
+        points.append(Waypoint(points[-1].x, points[-1].y, 0.0, 0.0))
+    return points
+
+
+@st.composite
+def mostly_valid_missions(draw) -> tuple[list[Waypoint], Settings, bool]:
+    """(waypoints, settings, built valid). Three draws in four keep every rule but the turn rule, so
+    that acceptance is exercised; the fourth is a near-valid draw with fuzzed settings, so that the
+    refusals are too."""
+    if draw(st.integers(0, 3)) > 0:
+        return draw(valid_waypoints()), Settings(), True
+    return draw(near_valid_waypoints()), draw(st.one_of(st.just(Settings()), limits)), False
+
+
+def test_validation_raises_only_mission_errors_and_accepts_only_valid_missions():
+    @settings(max_examples=200, deadline=None)
+    @given(drawn=mostly_valid_missions())
+    def check(counts, drawn):
+        points, limits, built_valid = drawn
+        counts["examples"] += 1
+        try:
+            mission = make_mission("fuzz", points, limits)
+        except MissionError as error:
+            assert not built_valid, error
+            assert "\n" not in str(error)
+            return
+        try:
+            check_turns(mission)
+        except MissionError as error:
+            assert "\n" not in str(error) and "leg too short to turn" in str(error)
+            return
+        counts["accepted"] += 1
+        # Accepted: the rules §5 and this project state hold (independent re-check of the main ones).
+        assert len(mission.waypoints) >= 2 and mission.waypoints[0].alt == 0.0
+        for point in mission.waypoints:
+            values = (point.x, point.y, point.alt, point.v, point.hover)
+            assert all(math.isfinite(value) for value in values)
+            assert max(abs(point.x), abs(point.y), point.alt) <= MAX_COORDINATE_M
+            assert 0.0 <= point.v <= mission.settings.max_speed_mps and point.alt >= 0.0
+
+    counts = {"examples": 0, "accepted": 0}
+    check(counts)
+    assert counts["accepted"] >= counts["examples"] // 4, counts
+
+
+def test_a_valid_mission_plans_or_is_refused_by_a_mission_error():
     """The plan builder's own refusals (speed schedule, endurance) are MissionErrors too, and a
     plan it returns holds only finite lengths and times."""
-    try:
-        mission = make_mission("fuzz", points, limits)
-        check_turns(mission)
-        plan = build_plan(mission)
-    except MissionError:
-        return
-    assert all(math.isfinite(s.length) and math.isfinite(s.time) for s in plan.segments)
+
+    @settings(max_examples=40, deadline=None)
+    @given(drawn=mostly_valid_missions())
+    def check(counts, drawn):
+        points, limits, _ = drawn
+        counts["examples"] += 1
+        try:
+            mission = make_mission("fuzz", points, limits)
+            check_turns(mission)
+            plan = build_plan(mission)
+        except MissionError:
+            return
+        counts["accepted"] += 1
+        assert all(math.isfinite(s.length) and math.isfinite(s.time) for s in plan.segments)
+        assert len(plan.segments) == len(mission.waypoints) - 1
+
+    counts = {"examples": 0, "accepted": 0}
+    check(counts)
+    assert counts["accepted"] >= counts["examples"] // 4, counts
