@@ -1,4 +1,4 @@
-"""Issue 8 §1: every bad input of the catalogue (tests/bad_inputs/manifest.yaml) is refused by every
+"""Every bad input of the catalogue (tests/bad_inputs/manifest.yaml) is refused by every
 command that reads missions with one line naming the file, item and rule, exit code 2, no
 traceback and no output file; plus the inputs too large or too deep to keep as files."""
 
@@ -11,7 +11,6 @@ import os
 import subprocess
 import sys
 import threading
-import time
 import tracemalloc
 from pathlib import Path
 
@@ -36,12 +35,6 @@ HUGE_FILE_BYTES = 512 * 1024 * 1024
 STREAM_BYTES = 300 * 1024 * 1024
 """What the writer of the pipe case would send if the loader kept reading."""
 DEPTH = 100_000
-REFUSAL_WALL_S = 1.0
-"""'Refused quickly' for what is refused from its size alone (measured well under 10 ms)."""
-DEEP_REFUSAL_WALL_S = 3.0
-"""Deep nesting is parsed up to the parsers' depth limits first: 10–100 ms measured idle, 1 s seen
-on the shared 2-core machine under load. The bound catches a parse of the whole depth (pure-Python
-PyYAML recursing through 100,000 levels), not a slow machine."""
 
 
 def _argv(command: str, mission: Path, out: Path) -> list[str]:
@@ -141,11 +134,36 @@ def test_the_real_command_exits_2_without_traceback(tmp_path):
         assert list(out.iterdir()) == []
 
 
-def _timed_refusal(capsys, argv: list[str], out: Path) -> tuple[str, float]:
-    """(stderr line, wall time) of a refusal."""
-    start = time.perf_counter()
-    err = _refusal(capsys, argv, out)
-    return err, time.perf_counter() - start
+def _opened(monkeypatch) -> list[Path]:
+    """The paths the loader opens from now on (it reads a user's file through ``Path.open``)."""
+    opened: list[Path] = []
+    real_open = Path.open
+
+    def spy(self, *args, **kwargs):
+        opened.append(self)
+        return real_open(self, *args, **kwargs)
+
+    monkeypatch.setattr(Path, "open", spy)
+    return opened
+
+
+def _yaml_parses(monkeypatch) -> list[int | None]:
+    """One entry per YAML parse from now on: the character index where the parser refused the
+    document (None when it did not refuse it)."""
+    stops: list[int | None] = []
+    real_load = yaml.load
+
+    def spy(stream, Loader):
+        try:
+            document = real_load(stream, Loader=Loader)
+        except yaml.MarkedYAMLError as problem:
+            stops.append(problem.problem_mark.index if problem.problem_mark else None)
+            raise
+        stops.append(None)
+        return document
+
+    monkeypatch.setattr(yaml, "load", spy)
+    return stops
 
 
 def _traced_refusal(capsys, argv: list[str], out: Path) -> tuple[str, int]:
@@ -158,15 +176,16 @@ def _traced_refusal(capsys, argv: list[str], out: Path) -> tuple[str, int]:
         tracemalloc.stop()
 
 
-def test_a_huge_file_is_refused_from_its_size_without_reading(tmp_path, capsys):
+def test_a_huge_file_is_refused_from_its_size_without_reading(tmp_path, capsys, monkeypatch):
     huge = tmp_path / "huge.yaml"
     with huge.open("wb") as handle:
         handle.truncate(HUGE_FILE_BYTES)
     argv = _argv("plan", huge, tmp_path / "out")
-    err, wall = _timed_refusal(capsys, argv, tmp_path / "out")
+    opened = _opened(monkeypatch)
+    err = _refusal(capsys, argv, tmp_path / "out")
     limit = f"mission files are limited to {MAX_FILE_BYTES} bytes"
     assert err.endswith(f"file is {HUGE_FILE_BYTES} bytes; {limit}")
-    assert wall < REFUSAL_WALL_S
+    assert huge not in opened
     assert _traced_refusal(capsys, argv, tmp_path / "out")[1] < 1024 * 1024
 
 
@@ -210,20 +229,29 @@ def _deep_documents() -> dict[str, str]:
 
 
 @pytest.mark.parametrize("name", sorted(_deep_documents()))
-def test_nesting_100000_deep_is_refused_quickly(tmp_path, capsys, name):
+def test_nesting_100000_deep_is_refused_at_the_parsers_depth_limit(tmp_path, capsys, monkeypatch, name):
+    """The parsers stop at their depth limits, not after the whole depth: libyaml refuses within
+    its first few thousand characters, JSON at the interpreter's recursion limit, far below it."""
     path = tmp_path / name
-    path.write_text(_deep_documents()[name])
-    err, wall = _timed_refusal(capsys, _argv("plan", path, tmp_path / "out"), tmp_path / "out")
+    text = _deep_documents()[name]
+    path.write_text(text)
+    yaml_parses = _yaml_parses(monkeypatch)
+    err = _refusal(capsys, _argv("plan", path, tmp_path / "out"), tmp_path / "out")
     assert "nest" in err and "Recursion" not in err
-    assert wall < DEEP_REFUSAL_WALL_S
+    if path.suffix == ".yaml":
+        assert len(yaml_parses) == 1 and yaml_parses[0] is not None
+        assert yaml_parses[0] < len(text) // 10
+    else:
+        assert yaml_parses == [] and sys.getrecursionlimit() < DEPTH // 10
 
 
-def test_a_yaml_mission_over_its_cap_is_refused_before_parsing(tmp_path, capsys):
+def test_a_yaml_mission_over_its_cap_is_refused_before_parsing(tmp_path, capsys, monkeypatch):
     path = tmp_path / "long.yaml"
     path.write_text("waypoints:\n" + "  - {x: 1, y: 2, alt: 3, v: 4}\n" * (MAX_YAML_CHARS // 30 + 1))
-    err, wall = _timed_refusal(capsys, _argv("plan", path, tmp_path / "out"), tmp_path / "out")
+    yaml_parses = _yaml_parses(monkeypatch)
+    err = _refusal(capsys, _argv("plan", path, tmp_path / "out"), tmp_path / "out")
     assert f"a YAML mission is limited to {MAX_YAML_CHARS} characters" in err
-    assert wall < REFUSAL_WALL_S
+    assert yaml_parses == []
 
 
 def test_the_yaml_cap_is_no_cap_on_json(tmp_path):
