@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scipy.interpolate import PchipInterpolator
 
 from smoothflight.mission import V_EPSILON
 from smoothflight.trajectory.build import build_plan
@@ -103,6 +104,44 @@ def test_hermite_is_c1_against_distance_except_at_hovers(speeds, data):
         before = _slope(schedules[k - 1], 1.0) / lengths[k - 1]
         after = _slope(schedules[k], 0.0) / lengths[k]
         assert before == pytest.approx(after, rel=1e-9, abs=1e-12)
+
+
+moving_speed_lists = st.lists(st.floats(0.5, 12.0), min_size=4, max_size=9)
+
+
+@settings(max_examples=100, deadline=None)
+@given(moving_speed_lists, st.data())
+def test_hermite_matches_scipy_pchip_between_interior_knots(speeds, data):
+    """Away from hovers and the two end knots the schedule is PCHIP in distance (Fritsch-Butland
+    slopes, length-weighted): scipy's PchipInterpolator through (s_k, v_k) is the oracle for the
+    knot slopes and for the values in between."""
+    speeds = np.array(speeds)
+    lengths = np.array(data.draw(st.lists(st.floats(1.0, 200.0), min_size=len(speeds) - 1,
+                                          max_size=len(speeds) - 1)))
+    knots = np.concatenate([[0.0], np.cumsum(lengths)])
+    pchip = PchipInterpolator(knots, speeds)
+    oracle_slopes = pchip.derivative()(knots)
+    schedules = hermite_schedule(speeds, lengths)
+    for k in range(1, len(speeds) - 1):
+        arriving = _slope(schedules[k - 1], 1.0) / lengths[k - 1]
+        leaving = _slope(schedules[k], 0.0) / lengths[k]
+        scale = np.max(np.abs(np.diff(speeds) / lengths))
+        assert arriving == pytest.approx(oracle_slopes[k], rel=1e-9, abs=1e-12 * scale)
+        assert leaving == pytest.approx(oracle_slopes[k], rel=1e-9, abs=1e-12 * scale)
+    for k in range(1, len(speeds) - 2):
+        expected = pchip(knots[k] + SIGMA * lengths[k])
+        np.testing.assert_allclose(_values(schedules[k]), expected, rtol=1e-9, atol=1e-9)
+
+
+def test_hermite_interior_slope_weights_by_hand():
+    """The weights of Fritsch-Butland by hand: lengths 10 and 30, chord slopes 0.1 and 0.2 (m/s per
+    m); w₁ = 2·30 + 10 = 70 on the slope before, w₂ = 30 + 2·10 = 50 on the slope after, so
+    m = 120 / (70/0.1 + 50/0.2) = 120/950. Swapping the weights gives 120/850."""
+    speeds = np.array([1.0, 2.0, 8.0])
+    lengths = np.array([10.0, 30.0])
+    first, second = hermite_schedule(speeds, lengths)
+    assert _slope(first, 1.0) / 10.0 == pytest.approx(120.0 / 950.0, rel=1e-12)
+    assert _slope(second, 0.0) / 30.0 == pytest.approx(120.0 / 950.0, rel=1e-12)
 
 
 def test_hermite_shape_between_two_hovers():
