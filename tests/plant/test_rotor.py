@@ -9,7 +9,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as hs
 
-from smoothflight.plant import params as prm
+from smoothflight.plant import state as st
+from smoothflight.plant.dynamics import evaluate
 from smoothflight.plant.rotor import (
     blade_thrust_coefficient,
     flapping_derivatives,
@@ -165,7 +166,14 @@ def test_cyclic_steady_gains():
     assert b1 == pytest.approx(-4.2 * 0.02, rel=1e-12)
 
 
-def test_flapping_time_constant_closed_form(params):
-    # τ_e = 16/(γ_fb Ω): 0.120 s with γ_fb = 0.8 at 167 rad/s (reference §1.3).
-    assert 16.0 / (params[prm.GAMMA_FB] * params[prm.OMEGA_NOM]) == pytest.approx(0.1198, abs=1e-4)
-    assert np.isfinite(params).all()
+def test_flapping_time_constant_measured_from_the_model(params, hover):
+    """ȧ₁ = −q − a₁/τ_e + …, so a flapping perturbation decays at ∂ȧ₁/∂a₁ = ∂ḃ₁/∂b₁ = −1/τ_e:
+    τ_e = 16/(γ_fb Ω) = 0.120 s with γ_fb = 0.8 at 167 rad/s (reference §1.3)."""
+    step_rad = 1e-4
+    base, _ = evaluate(hover.state, hover.controls, np.zeros(3), params)
+    for index in (st.A1, st.B1):
+        x = hover.state.copy()
+        x[index] += step_rad
+        perturbed, _ = evaluate(x, hover.controls, np.zeros(3), params)
+        tau_e = -step_rad / (perturbed[index] - base[index])
+        assert tau_e == pytest.approx(16.0 / (0.8 * 167.0), rel=1e-3)

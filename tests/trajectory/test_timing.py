@@ -34,10 +34,9 @@ def _inverse_integral_by_roots(cubic) -> float:
 
 
 def test_ramp_from_a_hover_takes_the_closed_form_of_section_5():
-    """A ramp from a hover to v₁ over l takes l ln(v₁/v_ε)/(v₁ − v_ε) (issue, §5)."""
+    """A ramp from a hover to v₁ over l takes l ln(v₁/v_ε)/(v₁ − v_ε) (§5)."""
     length, v1 = 10.0, 1.0
     expected = length * math.log(v1 / V_EPSILON) / (v1 - V_EPSILON)
-    assert expected == pytest.approx(10.0 * 4.605170185988091 / 0.99, rel=1e-15)
     (time,) = linear_times(np.array([length]), np.array([V_EPSILON]), np.array([v1]))
     assert time == pytest.approx(expected, rel=1e-15)
     plan = build_plan(flight([(0, 0), (6, 8)], [0, v1]), PlanOptions(speed=SpeedMode.RAMP))
