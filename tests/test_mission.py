@@ -172,6 +172,18 @@ def test_waypoint_rules(points, item, fragment):
     _refused_points(points, item, fragment)
 
 
+@pytest.mark.parametrize("max_speed", [10.0, 8.0, 2.5])
+def test_a_speed_equal_to_max_speed_is_accepted_and_one_just_above_refused(max_speed):
+    """The rule is v ≤ max_speed: the boundary itself flies, the next float above it does not."""
+    settings = Settings(max_speed_mps=max_speed)
+    mission = make_mission("t", [Waypoint(*G), Waypoint(*T), Waypoint(40, 0, 10, max_speed)], settings)
+    assert mission.waypoints[2].v == max_speed
+    document = _document({"x": 40, "y": 0, "alt": 10, "v": max_speed}, max_speed=max_speed)
+    assert mission_from_mapping(document, SOURCE).waypoints[2].v == max_speed
+    above = math.nextafter(max_speed, math.inf)
+    _refused_points([G, T, (40, 0, 10, above)], "waypoint 3", "is above the maximum", settings)
+
+
 def test_rules_name_source_labels_when_given():
     with pytest.raises(MissionError, match=r"^test.yaml: line 7: speed v must not be negative"):
         make_mission("t", [Waypoint(*G), Waypoint(*T), Waypoint(10, 0, 10, -1)], source=SOURCE,
