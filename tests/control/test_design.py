@@ -1,5 +1,5 @@
-"""Gain design: each closed-form rule puts the closed-loop poles where its spec says; the shipped
-gains are what the design regenerates from the plant."""
+"""Gain design: each closed-form rule puts the closed-loop poles where its spec says (the checks of
+correctness); plus a sync check that the shipped gains file is what the design regenerates."""
 
 from __future__ import annotations
 
@@ -52,8 +52,10 @@ def flatten(tree, prefix=""):
         yield prefix, tree
 
 
-def test_shipped_gains_are_what_the_design_regenerates():
-    # Equal to 1e-6 relative: the plant's trim is a numerical solve, so the last digits may move.
+def test_sync_shipped_gains_file_matches_the_design():
+    """A sync check, not a check of correctness: it detects a design or plant change that
+    data/gains.yaml was not regenerated for; the pole-placement tests above check the rules.
+    Equal to 1e-6 relative: the plant's trim is a numerical solve, so the last digits may move."""
     shipped = dict(
         flatten(yaml.safe_load(resources.files("smoothflight").joinpath("data", "gains.yaml").read_text()))
     )
