@@ -60,7 +60,7 @@ def atomic_write_text(path: str | Path, text: str) -> None:
         handle.write(text)
 
 
-def atomic_save(path: str | Path, writer: Callable[[IO], None], binary: bool = True) -> None:
+def atomic_save(path: str | Path, writer: Callable[[IO], object], binary: bool = True) -> None:
     """Call ``writer(handle)`` on a temporary file, then move it to ``path`` (e.g. a figure)."""
     with atomic_open(path, "wb" if binary else "w") as handle:
         writer(handle)

@@ -23,5 +23,6 @@ def entry(function: Dispatcher) -> Callable:
     """The native entry point of ``function``, compiled for exactly one explicit signature."""
     signatures = function.signatures
     if len(signatures) != 1:
-        raise TypeError(f"{function.__name__}: needs exactly one compiled signature, has {len(signatures)}")
-    return function.overloads[signatures[0]].entry_point
+        name = function.__name__  # type: ignore[attr-defined]  # not in numba's stubs
+        raise TypeError(f"{name}: needs exactly one compiled signature, has {len(signatures)}")
+    return function.overloads[signatures[0]].entry_point  # type: ignore[attr-defined]  # not in numba's stubs

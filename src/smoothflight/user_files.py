@@ -21,7 +21,7 @@ _SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 1000 levels at once instead of after a recursion through the whole document."""
 
 
-class StrictLoader(_SAFE_LOADER):
+class StrictLoader(_SAFE_LOADER):  # type: ignore[valid-type,misc]  # the base is chosen at run time
     """Safe loader that refuses a key repeated in one mapping (PyYAML keeps the last silently)."""
 
 

@@ -125,7 +125,7 @@ def parse_seed(text: str) -> int:
 
 def parse_manual(texts: list[str]) -> tuple[tuple[float, float], ...]:
     """``T0:T1`` windows in seconds, increasing and not overlapping."""
-    windows = []
+    windows: list[tuple[float, float]] = []
     for text in texts:
         start, sep, stop = text.partition(":")
         try:
@@ -164,7 +164,7 @@ def _output_path(option: str, path: str | None, suffixes: tuple[str, ...]) -> No
 def run(args: argparse.Namespace) -> int:
     options = plan_options(args)
     _output_path("--log", args.log, LOG_SUFFIXES)
-    fmt = plot_format(args.plot) if args.plot else None
+    fmt = plot_format(args.plot) if args.plot else ""
     settings = SimSettings(
         wind_mps=parse_wind(args.wind),
         seed=parse_seed(args.seed),

@@ -142,6 +142,7 @@ def write_plot(rendering: Rendering, handle: IO) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
+    from matplotlib.axes import Axes
     from matplotlib.lines import Line2D
 
     t = rendering.t
@@ -155,7 +156,7 @@ def write_plot(rendering: Rendering, handle: IO) -> None:
     figure = plt.figure(figsize=(13, 8), layout="constrained")
     grid = figure.add_gridspec(4, 2, width_ratios=(1.4, 1.0))
     present = [mode for mode in Mode if np.any(rendering.mode == mode)]
-    axes = []
+    axes: list[Axes] = []
     for row, (label, values) in enumerate(series):
         ax = figure.add_subplot(grid[row, 0], sharex=axes[0] if axes else None)
         ax.plot(t, values, color="0.85", linewidth=0.8, zorder=1)

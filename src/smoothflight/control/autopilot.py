@@ -50,6 +50,7 @@ import itertools
 import math
 import struct
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 from numba import njit
@@ -205,7 +206,7 @@ class AutopilotState:
         self.pids = np.zeros((len(LOOPS) + EXTRA_ROWS, STATE_SIZE))
         self.gains_source: tuple[PidGains, ...] = self.schedule.current
         self.gains = _gain_rows(config, self.gains_source)
-        self.gains_buffer = memoryview(self.gains).cast("B")
+        self.gains_buffer = memoryview(self.gains).cast("B")  # type: ignore[arg-type]  # numpy's stubs make ndarray a Buffer from Python 3.12 on
         self.limits = np.array(
             [
                 (lim.u_min, lim.u_max, lim.tt_s)
@@ -451,7 +452,8 @@ def autopilot_step(
         state.v_d_fsm, state.hold, *held, state.out,
     )
     end_tick(state, psi_fsm, v_fsm[2])
-    return sticks_man if state.hold == MANUAL else state.applied()
+    # MANUAL (m_a = 0) comes with the pilot's sticks.
+    return cast(Sticks, sticks_man) if state.hold == MANUAL else state.applied()
 
 
 def begin_tick(
@@ -486,7 +488,7 @@ def begin_tick(
     if reset:
         state.psi_fsm, state.v_d_fsm = psi_fsm, v_d_fsm
     if m_a == 0:
-        hold, held = MANUAL, sticks_man
+        hold, held = MANUAL, cast(Sticks, sticks_man)  # m_a = 0 comes with the pilot's sticks
     elif reset:
         hold, held = MANUAL, state.applied()
     elif m0 in GROUND_MODES:

@@ -23,6 +23,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
@@ -261,7 +262,7 @@ def design_document() -> dict:
     model = axis_model(closed.A, closed.B, gov_kp, gov_ti_s)
     c = point.controls
     sticks = {"col": c[0], "lon": c[1], "lat": c[2], "ped": c[3], "t": 2.0 * point.throttle - 1.0}
-    trim_doc = {
+    trim_doc: dict[str, float | dict[str, float]] = {
         "sticks": {k: float(v) for k, v in sticks.items()},
         "phi_rad": point.phi_rad,
         "theta_rad": point.theta_rad,
@@ -274,7 +275,7 @@ def design_document() -> dict:
     # integrator), cyclic centred, and the pedal the collective feed-forward asks for there (so the
     # yaw loop tracks it with no bias); the trim throttle.
     col_ground = GROUND_COLLECTIVE_FRACTION * float(c[0])
-    ped_ground = float(c[3]) + trim_doc["ped_per_col"] * (col_ground - float(c[0]))
+    ped_ground = float(c[3]) + cast(float, trim_doc["ped_per_col"]) * (col_ground - float(c[0]))
     ground = {"col": col_ground, "lon": 0.0, "lat": 0.0, "ped": ped_ground, "t": sticks["t"]}
     return gains_document(model, trim_doc, ground, 0.02, vehicle.gravity_m_s2)
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 import io
 import json
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -55,7 +56,7 @@ def to_npz_bytes(record: RunRecord, fingerprint: str) -> bytes:
         "wall_s": record.wall_s,
     }
     names = list(record.metrics)
-    arrays = {
+    arrays: dict[str, Any] = {
         "header": np.array(json.dumps(header, sort_keys=True)),
         "metric_names": np.array(names),
         "metric_values": np.array([record.metrics[n] for n in names], dtype=np.float64),

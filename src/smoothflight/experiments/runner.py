@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import os
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Generator, Iterable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from typing import TextIO
@@ -38,7 +38,7 @@ class LocalPool:
 
     workers: int
 
-    def run(self, run_fn: RunFunction, jobs: list[RunSpec]) -> Iterator[RunRecord]:
+    def run(self, run_fn: RunFunction, jobs: list[RunSpec]) -> Generator[RunRecord, None, None]:
         if self.workers == 1:
             for job in jobs:
                 yield run_fn(job)
@@ -62,7 +62,7 @@ class DaskCluster:
     address: str
     connect_timeout_s: float = 10.0
 
-    def run(self, run_fn: RunFunction, jobs: list[RunSpec]) -> Iterator[RunRecord]:
+    def run(self, run_fn: RunFunction, jobs: list[RunSpec]) -> Generator[RunRecord, None, None]:
         from distributed import Client, as_completed
 
         try:
@@ -116,9 +116,9 @@ def run_all(
             records[key] = cached
     progress = Progress(len(records) + len(todo), len(records), stream)
     progress.show()
-    cached = len(records)
+    from_cache = len(records)
     if not todo:
-        return records, cached
+        return records, from_cache
     expected_s = {name: build_plan(scenario.mission).total_time_s for name, scenario in scenarios.items()}
     jobs = sorted(todo, key=lambda spec: -expected_s[spec.scenario.name])
     try:
@@ -135,4 +135,4 @@ def run_all(
         raise
     except SmoothflightError as error:
         raise CampaignError(f"a run failed: {error}") from None
-    return records, cached
+    return records, from_cache

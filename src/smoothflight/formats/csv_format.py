@@ -35,7 +35,7 @@ def parse(text: str, source: str, default_name: str) -> Mission:
         raise MissionError(
             source, f"the header must be exactly '{HEADER}', got '{got}'", f"line {header_line}"
         )
-    waypoints = []
+    waypoints: list[Waypoint] = []
     labels = []
     for line_number, row in rows[1:]:
         item = f"waypoint {len(waypoints) + 1} (line {line_number})"

@@ -11,13 +11,14 @@ from __future__ import annotations
 import json
 from collections.abc import Sequence
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
 from smoothflight.atomic import atomic_write_text
 from smoothflight.errors import MissionError
 from smoothflight.formats import geodesy
-from smoothflight.mission import Mission
+from smoothflight.mission import Home, Mission
 
 
 def _kind(mission: Mission, index: int) -> str:
@@ -39,8 +40,10 @@ def _path_array(path_ned: object, name: str) -> np.ndarray:
 
 
 def _line(mission: Mission, path_ned: np.ndarray, name: str) -> dict:
-    home = mission.home
-    lat, lon, alt_amsl = geodesy.to_geodetic(home, path_ned[:, 0], path_ned[:, 1], -path_ned[:, 2])
+    home = cast(Home, mission.home)  # geojson_document refuses a mission without one
+    lat, lon, alt_amsl = cast(
+        "tuple[np.ndarray, ...]", geodesy.to_geodetic(home, path_ned[:, 0], path_ned[:, 1], -path_ned[:, 2])
+    )
     return {
         "type": "Feature",
         "geometry": {
@@ -65,12 +68,12 @@ def geojson_document(
     planned = _path_array(planned_path_ned, "planned_path_ned")
     features: list[dict] = []
     points = mission.waypoints
-    lat, lon, alt_amsl = geodesy.to_geodetic(
+    lat, lon, alt_amsl = cast("tuple[np.ndarray, ...]", geodesy.to_geodetic(
         home,
         np.array([p.x for p in points]),
         np.array([p.y for p in points]),
         np.array([p.alt for p in points]),
-    )
+    ))
     for index, point in enumerate(points):
         features.append(
             {

@@ -12,6 +12,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from enum import IntEnum
+from typing import cast
 
 from smoothflight.errors import MissionError
 from smoothflight.formats import geodesy
@@ -282,7 +283,7 @@ def _position(
         if lat == 0.0 and lon == 0.0:
             x, y = (current.x, current.y) if current is not None else (0.0, 0.0)
         else:
-            x, y, _ = geodesy.to_local(home, lat, lon, home.alt_amsl_m)
+            x, y, _ = cast("tuple[float, ...]", geodesy.to_local(home, lat, lon, home.alt_amsl_m))
         alt = _finite(p7)
         if alt == 0.0 and current is not None:
             alt = current.alt

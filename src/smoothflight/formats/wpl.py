@@ -58,7 +58,7 @@ def parse(text: str, source: str, default_name: str, strict: bool = False) -> ma
         raise MissionError(source, f"the header must be '{HEADER}', got {header!r}", f"line {first + 1}")
     home: Home | None = None
     home_seen = False
-    items = []
+    items: list[mavlink.MissionItem] = []
     for line_number, line in enumerate(lines[first + 1 :], start=first + 2):
         if not line.strip():
             continue

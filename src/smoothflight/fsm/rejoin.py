@@ -80,7 +80,7 @@ def _peak(segment: Segment) -> float:
     return max(scheduled_speed(segment, k / (PEAK_SAMPLES - 1)) for k in range(PEAK_SAMPLES))
 
 
-def _unit(vector: tuple[float, float, float]) -> tuple[float, float, float] | None:
+def _unit(vector: tuple[float, ...]) -> tuple[float, float, float] | None:
     size = math.sqrt(vector[0] ** 2 + vector[1] ** 2 + vector[2] ** 2)
     if size <= 1e-12:
         return None

@@ -17,10 +17,23 @@ then need no argument passing and no spilling of the live registers around the c
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any, Protocol, TypeVar
+
 from numba import njit
+from numba.core.dispatcher import Dispatcher
 
-_SETTINGS = {"cache": True, "error_model": "numpy", "fastmath": {"arcp", "contract"}}
+_F = TypeVar("_F", bound=Callable[..., object])
 
-jit = njit(**_SETTINGS)
-kernel = njit(**_SETTINGS, _nrt=False)
-inlined = njit(**_SETTINGS, inline="always")
+
+class _Compiler(Protocol):
+    """A decorator that compiles a function and keeps its signature for the type checker."""
+
+    def __call__(self, function: _F, /) -> Dispatcher[_F]: ...
+
+
+_SETTINGS: dict[str, Any] = {"cache": True, "error_model": "numpy", "fastmath": {"arcp", "contract"}}
+
+jit: _Compiler = njit(**_SETTINGS)
+kernel: _Compiler = njit(**_SETTINGS, _nrt=False)  # type: ignore[call-overload]  # _nrt: not in numba's stubs
+inlined: _Compiler = njit(**_SETTINGS, inline="always")

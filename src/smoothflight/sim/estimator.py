@@ -32,13 +32,20 @@ from enum import StrEnum
 import numpy as np
 
 from smoothflight.errors import SmoothflightError
-from smoothflight.estimation import EkfConfig, estimate_as_plant_state, initialise_at_rest, sonar_height, step
+from smoothflight.estimation import (
+    EkfConfig,
+    EstimatorState,
+    estimate_as_plant_state,
+    initialise_at_rest,
+    sonar_height,
+    step,
+)
 from smoothflight.estimation.consistency import error_state, nees
 from smoothflight.fsm import Mode
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
 from smoothflight.plant.dynamics import evaluate
-from smoothflight.sensors import SensorParams, load_sensor_params, sense, start_suite
+from smoothflight.sensors import SensorParams, SensorReadings, load_sensor_params, sense, start_suite
 from smoothflight.sensors.plant_state import kinematics_from_plant
 from smoothflight.sim.log import ERROR_COLUMNS, ERROR_START, ESTIMATE_COLUMNS, ESTIMATE_INDEX, HAT_START
 
@@ -120,8 +127,8 @@ class LoopEstimator:
         self.config = EkfConfig(sensors, gravity_m_s2=self.gravity_m_s2)
         self.seed = sensor_seed(run_seed)
         self.suite = start_suite(sensors, self.seed)
-        self.rest: list | None = []
-        self.estimate = None
+        self.rest: list[SensorReadings] | None = []
+        self.estimate: EstimatorState | None = None
         self.offset_m = reference_offset_m
         self.rest_z = st.rest_z(params)
         self.height_agl_m = math.nan
@@ -138,6 +145,7 @@ class LoopEstimator:
         before = self.suite
         self.suite, readings = sense(self.sensors, before, truth)
         if self.estimate is None:
+            assert self.rest is not None, "the readings at rest are kept until the filter starts"
             if m0 in REST_MODES:
                 self.rest.append(readings)
                 return xs, math.nan

@@ -264,6 +264,7 @@ def actuators(faults: Faults, ts: float) -> Actuators | None:
     if faults.saturation is None and not faults.stuck:
         return None
     sat = faults.saturation
+    limited: tuple[int, ...]
     limit, limited, limit_tick = 1.0, (), 0
     if sat is not None:
         limited = tuple(CHANNELS.index(c) for c in sat.channels)

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import cast
 
 from smoothflight.control.autopilot import StuckServo
 from smoothflight.control.manual import Sticks
@@ -105,7 +106,8 @@ def health_step(
             return (f"rotor speed {ratio:.3f} of nominal for {limits.persistence_s:g} s "
                     f"(limit {limits.min_rotor_speed_ratio:g})")
     if delivered is not commanded:
-        for j, (cmd, got) in enumerate(zip(commanded, delivered, strict=True)):
+        # Both are given once either is (an actuator fault is injected).
+        for j, (cmd, got) in enumerate(zip(cast(Sticks, commanded), cast(Sticks, delivered), strict=True)):
             error = abs(max(-1.0, min(1.0, cmd)) - got)
             state.actuator_ticks[j] = state.actuator_ticks[j] + 1 if error > limits.max_actuator_error else 0
             if state.actuator_ticks[j] >= persistent:

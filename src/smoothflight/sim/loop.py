@@ -355,7 +355,7 @@ def fly(
     # The autopilot's arrays are updated in place, never replaced: the tick passes them as locals.
     pids, gains, limits, constants, ap_out = ap.pids, ap.gains, ap.limits, ap.constants, ap.out
     controls = np.zeros(st.N_CONTROLS)
-    controls_buffer = memoryview(controls).cast("B")
+    controls_buffer = memoryview(controls).cast("B")  # type: ignore[arg-type]  # numpy's stubs make ndarray a Buffer from Python 3.12 on
     stick_format = struct.Struct(f"={st.THR + 1}d")
     contact = 1
     sticks_man: Sticks | None = None
@@ -475,9 +475,9 @@ def fly(
     speeds = touchdown_speeds_mps(FlightLog(table, meta))
     if speeds is not None:
         meta["touchdown"] = {"sink_mps": speeds[0], "ground_speed_mps": speeds[1]}
-        reason = hard_touchdown(speeds)
-        if reason and end is EndReason.END:
-            detail = f"{detail}, after a {reason}"
+        hard = hard_touchdown(speeds)
+        if hard and end is EndReason.END:
+            detail = f"{detail}, after a {hard}"
     flight = Flight(FlightLog(table, meta, estimate), fsm.events, end, detail, pacing)
     flight.log.meta.update(completed=flight.completed, states=list(flight.states))
     return flight

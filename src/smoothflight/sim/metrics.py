@@ -130,6 +130,7 @@ class EstimateMetrics:
 
 def estimated_view(log: FlightLog) -> FlightLog:
     """The log with x̂ in place of the plant state: the flight as the FSM and the autopilot saw it."""
+    assert log.estimate is not None, "the log of a flight without an estimator has no x̂"
     data = log.data.copy()
     data[:, STATE_START:INPUT_START] = log.estimate[:, HAT_START:HAT_START + INPUT_START - STATE_START]
     return FlightLog(data, log.meta)

@@ -67,7 +67,7 @@ def _segments(
     # rows' bytes as one (a, b, c, d) tuple of floats after another, and ``cubics`` passed four
     # times to zip hands each segment its x, y, z and v tuples in turn.
     rows = np.concatenate([positions.transpose(0, 2, 1).reshape(count, 12), schedules], axis=1)
-    cubics = struct.iter_unpack("4d", rows)
+    cubics = struct.iter_unpack("4d", rows)  # type: ignore[arg-type]  # numpy's stubs make ndarray a Buffer from Python 3.12 on
     fields = zip(
         kinds, cubics, cubics, cubics, cubics, lengths.tolist(), times.tolist(), range(count),
         panels.tolist(), breaks, strict=True,
