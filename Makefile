@@ -27,5 +27,5 @@ bench: $(STAMP)
 	$(BIN)/smoothflight bench
 
 clean:
-	rm -rf $(VENV) out .pytest_cache .hypothesis
+	rm -rf $(VENV) out .pytest_cache .hypothesis .mypy_cache
 	find src tests -name __pycache__ -prune -exec rm -rf {} +
