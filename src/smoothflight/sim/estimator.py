@@ -32,15 +32,9 @@ from enum import StrEnum
 import numpy as np
 
 from smoothflight.errors import SmoothflightError
-from smoothflight.estimation import (
-    EkfConfig,
-    EstimatorState,
-    estimate_as_plant_state,
-    initialise_at_rest,
-    sonar_height,
-    step,
-)
+from smoothflight.estimation import EkfConfig, estimate_as_plant_state, initialise_at_rest, sonar_height, step
 from smoothflight.estimation.consistency import error_state, nees
+from smoothflight.estimation.ekf import EstimatorState
 from smoothflight.fsm import Mode
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
