@@ -166,6 +166,9 @@ G, T = (0, 0, 0, 0), (0, 0, 10, 0, 5)
         ([G, T, (10, 0, 10, 1), (20, 0, 10, 0), (20, 0, 0, 0, 2)], "waypoint 5", "landing waypoint needs v"),
         ([G, T, (10, 0, 10, 0, 1)], "waypoint 3", r"two successive zero-speed flight waypoints \(waypoint 2"),
         ([G, T, (10, 0, 10, 1), (20, 0, 10, 0), (30, 0, 10, 0)], "waypoint 5", "two successive zero-speed"),
+        ([G, T, (10, 0, 10, 0, 1)], "waypoint 3", r"\(§5\): merge them into one waypoint with `hover: T`"),
+        ([G, T, (10, 0, 10, 1), (20, 0, 10, 0, 2), (20, 0, 10, 0, 3)], "waypoint 5",
+         r"same position as waypoint 4: a segment needs length \(two stops in one place: merge them"),
     ],
 )
 def test_waypoint_rules(points, item, fragment):

@@ -47,12 +47,18 @@ def test_a_missing_file_and_a_directory(tmp_path):
         ("a: 1\nb: 2\na: 3\n", "src: line 3: not valid YAML: duplicate key 'a'"),
         ("a: [1, 2\n", "src: line 2: not valid YAML: did not find expected ',' or ']'"),
         ("? [1, 2]\n: x\n", "src: line 1: not valid YAML: a mapping key must be a plain value"),
+        ("a:\n\t- 1\n", "src: line 2: not valid YAML: tabs are not allowed in YAML; use spaces"),
+        ("a:\n  b: 1\n\tc: 2\n", "src: line 3: not valid YAML: tabs are not allowed in YAML; use spaces"),
     ],
 )
 def test_strict_yaml_refuses_with_the_line(text, message):
     with pytest.raises(LayerError) as info:
         parse_strict_yaml(text, "src", LayerError)
     assert str(info.value) == message
+
+
+def test_tabs_the_parser_reads_as_separation_are_accepted():
+    assert parse_strict_yaml("a: 'x\tb'\nc:\t[1,\t2]\n", "src", LayerError) == {"a": "x\tb", "c": [1, 2]}
 
 
 def test_strict_yaml_reads_exponents_without_a_dot_as_numbers():

@@ -318,9 +318,9 @@ def _validate_flight(mission: Mission) -> None:
         point, previous = points[index], points[index - 1]
         item = mission.label(index)
         if point.position == previous.position:
-            raise MissionError(
-                source, f"same position as {mission.label(index - 1)}: a segment needs length", item
-            )
+            fix = " (two stops in one place: merge them into one waypoint with `hover: T`)"
+            rule = f"same position as {mission.label(index - 1)}: a segment needs length"
+            raise MissionError(source, rule + (fix if point.v == 0.0 and previous.v == 0.0 else ""), item)
         if point.alt == 0.0:
             if index != last:
                 raise MissionError(
@@ -339,7 +339,8 @@ def _validate_flight(mission: Mission) -> None:
             raise MissionError(
                 source,
                 f"two successive zero-speed flight waypoints ({mission.label(index - 1)} and this one)"
-                " are not allowed (§5)",
+                " are not allowed (§5): merge them into one waypoint with `hover: T`, or give one of them"
+                " a speed",
                 item,
             )
 

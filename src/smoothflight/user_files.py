@@ -94,6 +94,9 @@ def parse_strict_yaml(text: str, source: str, error: type[RuleError]) -> object:
         mark = problem.problem_mark or problem.context_mark
         where = f"line {mark.line + 1}" if mark else "document"
         rule = problem.problem or problem.context or "invalid YAML"
+        if mark and _character_at(text, mark.line, mark.column) == "\t":
+            # The parser's own words ("found character that cannot start any token") do not name the tab.
+            rule = "tabs are not allowed in YAML; use spaces"
         raise error(source, f"not valid YAML: {rule}", where) from None
     except yaml.reader.ReaderError as problem:
         # Its str() is two lines; a control character is named by its code and position.
@@ -106,6 +109,12 @@ def parse_strict_yaml(text: str, source: str, error: type[RuleError]) -> object:
     except ValueError as problem:
         # PyYAML's int() of a literal longer than Python's digit limit.
         raise error(source, f"not valid YAML: {problem}") from None
+
+
+def _character_at(text: str, line: int, column: int) -> str:
+    """The character at a parser mark's 0-based line and column ("" past the text)."""
+    lines = text.splitlines()
+    return lines[line][column] if line < len(lines) and column < len(lines[line]) else ""
 
 
 MAX_PARAMETER_FILE_BYTES = 1 << 20

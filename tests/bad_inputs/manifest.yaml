@@ -34,7 +34,7 @@
   why: cut inside a flow mapping
 - file: yaml_tab_indent.yaml
   item: line 5
-  rule: 'not valid YAML: found character that cannot start any token'
+  rule: 'not valid YAML: tabs are not allowed in YAML; use spaces'
   why: tab indentation
 - file: yaml_duplicate_key.yaml
   item: line 6
