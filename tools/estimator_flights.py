@@ -1,4 +1,4 @@
-"""Every example mission flown on the true state and on the EKF estimate (issue 9 §4), side by side.
+"""Every example mission flown on the true state and on the EKF estimate, side by side.
 
 For each mission × configuration × seed: the flight on the true state (``--estimator none``) and
 the flight on the estimate (``--estimator ekf``) in the paper's 1 m/s turning wind; prints whether
@@ -6,7 +6,7 @@ each completed and passed ``sim.check.flight_problems``, the position error √(
 of both (the true vehicle against x_fsm), that of x̂ against x_fsm, the RMS estimation errors, the
 mean NEES and the cost per tick of both loops, then a Markdown table for docs/estimation.md.
 
-Usage: ``.venv/bin/python benchmarks/estimator_flights.py [--configs sr ...] [--seeds N] [--workers N]
+Usage: ``.venv/bin/python tools/estimator_flights.py [--configs sr ...] [--seeds N] [--workers N]
 [MISSION.yaml ...]`` (default: examples/*.yaml, all five configurations, seed 0, 2 workers).
 """
 
