@@ -29,25 +29,25 @@ def test_hover_induced_velocity(params, hover):
 
 
 def test_hover_main_rotor_torque_and_collective(hover):
-    # S1 §15.4.2: Q_mr ≈ 6.3 N·m; the reference's own derivation spans 6.28–6.47 over ρ and the
+    # S1 §15.4.2: Q_mr ≈ 6.3 N·m; a derivation from S1's equations spans 6.28–6.47 over ρ and the
     # Z_fus sign, so 5 % covers the published rounding and that spread.
     assert hover.torque_nm == pytest.approx(6.3, rel=0.05)
-    # Reference §3.2: hover θ0 = 0.098–0.100 rad: 3 % tolerance.
+    # Derived from S1's equations: hover θ0 = 0.098–0.100 rad: 3 % tolerance.
     assert hover.collective_rad == pytest.approx(0.1, rel=0.03)
-    # Shaft power ≈ 1.05–1.08 kW (reference §3.2).
+    # Shaft power ≈ 1.05–1.08 kW (P = Q_mr Ω with the hover torque ≈ 6.3 N·m of S1).
     assert hover.power_w == pytest.approx(1065, rel=0.03)
 
 
 def test_fuselage_download_acts_downwards_in_hover(params, hover):
     _, aux = evaluate(hover.state, hover.controls, STILL, params)
-    # Decision (reference §2.8 ⚠): in the wake the fuselage sees V_imr from above: +z force
+    # Decision (docs/plant.md, Z_fus downwash sign): in the wake the fuselage sees V_imr from above: +z force
     # ½ρ S_z V_imr² (here u_a = v_a = w_a = 0).
     assert aux[out.Z_FUS_N] > 0.0
     assert aux[out.Z_FUS_N] == pytest.approx(0.5 * 1.225 * 0.15 * aux[out.V_IMR_MPS] ** 2, rel=1e-12)
 
 
 def test_horizontal_stabilizer_damps_pitch_rate(params, cruise):
-    # Decision (reference §2.10 ⚠): a nose-up rate must give a nose-down stabilizer moment.
+    # Decision (docs/plant.md, stabilizer sign): a nose-up rate must give a nose-down stabilizer moment.
     moments = []
     for q in (-0.2, 0.0, 0.2):
         x = cruise.state.copy()
@@ -196,7 +196,7 @@ def test_pure_spin_about_a_principal_axis(xcell):
 
 
 def test_engine_torque_reaction_conserves_yaw_angular_momentum(xcell):
-    # Decision (reference §2.7 ⚠, Ω̇ = −ṙ + …): in vacuum the engine torque is internal, so
+    # Decision (docs/plant.md, ṙ in Ω̇: Ω̇ = −ṙ + …): in vacuum the engine torque is internal, so
     # I_zz r + I_rot (r + Ω) stays constant while the engine spins the rotor up and the
     # fuselage the other way.
     params = _vacuum(xcell)

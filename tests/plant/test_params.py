@@ -1,4 +1,4 @@
-"""Parameter file: loading, validation messages, derived quantities (reference §1.3)."""
+"""Parameter file: loading, validation messages, derived quantities (docs/plant.md)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from smoothflight.plant.errors import PlantError
 
 
 def test_packaged_file_has_every_field_with_its_table_value(xcell):
-    # Spot checks against S1 Table 15.1 (reference §1.1), typed independently here.
+    # Spot checks against S1 Table 15.1, typed independently here.
     assert xcell.mass_full_kg == 8.2
     assert xcell.mr_radius_m == 0.775
     assert xcell.mr_hub_stiffness_nm_per_rad == 54.0
@@ -21,7 +21,7 @@ def test_packaged_file_has_every_field_with_its_table_value(xcell):
 
 
 def test_derived_quantities_match_reference_section_1_3(params):
-    # Reference §1.3 (R = 0.775, c = 0.058, two blades): σ = 0.0476, σ_tr = 0.142, f_t = 0.830.
+    # Derived from S1's table (R = 0.775, c = 0.058, two blades): σ = 0.0476, σ_tr = 0.142, f_t = 0.830.
     assert params[prm.SIGMA_MR] == pytest.approx(0.0476, abs=5e-5)
     assert params[prm.SIGMA_TR] == pytest.approx(0.142, abs=5e-4)
     assert params[prm.F_T] == pytest.approx(0.830, abs=5e-4)
@@ -29,7 +29,7 @@ def test_derived_quantities_match_reference_section_1_3(params):
 
 
 def test_wake_slopes_use_the_rotor_to_tail_gap(params):
-    # Decision (reference §2.11 ⚠): g = (l_tr − R_mr ∓ R_tr)/(h_mr − h_tr) = 0.032 and 1.71.
+    # Decision (docs/plant.md, g_i, g_f geometry): g = (l_tr − R_mr ∓ R_tr)/(h_mr − h_tr) = 0.032 and 1.71.
     assert params[prm.G_I] == pytest.approx(0.032, abs=5e-4)
     assert params[prm.G_F] == pytest.approx(1.71, abs=5e-3)
 

@@ -150,7 +150,7 @@ def _steady_flap(u_a, v_a, w_a=0.0, d_lon=0.0, d_lat=0.0, theta0=0.1, lam=0.034)
 
 
 def test_side_speed_tilts_the_disc_away_from_the_oncoming_air():
-    # Decision (reference §2.5 ⚠): moving right (v_a > 0, air from the right) flaps the disc left.
+    # Decision (docs/plant.md, lateral dihedral sign): moving right (v_a > 0, air from the right) flaps the disc left.
     _, b1 = _steady_flap(0.0, 5.0)
     assert b1 < 0.0
     # and by the same amount as forward speed tilts it back: −2K_μ(4θ0/3 − λ0) v_a/ΩR.
@@ -166,6 +166,6 @@ def test_cyclic_steady_gains():
 
 
 def test_flapping_time_constant_closed_form(params):
-    # τ_e = 16/(γ_fb Ω): 0.120 s with γ_fb = 0.8 at 167 rad/s (reference §1.3).
+    # τ_e = 16/(γ_fb Ω): 0.120 s with γ_fb = 0.8 at 167 rad/s (S1 §15.4.1.3).
     assert 16.0 / (params[prm.GAMMA_FB] * params[prm.OMEGA_NOM]) == pytest.approx(0.1198, abs=1e-4)
     assert np.isfinite(params).all()

@@ -1,4 +1,4 @@
-"""Trim and linearisation against S1's published figures and the reference's derivations."""
+"""Trim and linearisation against S1's published figures and derivations from S1's equations."""
 
 from __future__ import annotations
 
@@ -33,7 +33,7 @@ def test_trim_residuals_and_ranges(sweep):
 
 
 def test_hover_roll_angle(hover):
-    # Reference §3.2: φ ≈ +4.5° (tail pushes left, disc tilts right). That figure takes the tail
+    # Derived from S1's equations: φ ≈ +4.5° (tail pushes left, disc tilts right). That figure takes the tail
     # thrust as 7.0 N; here it also balances the tail-rotor torque (n_tr Q_tr ≈ 0.7 N·m), 7.9 N,
     # which adds ≈ 0.6°: 1° tolerance.
     assert math.degrees(hover.phi_rad) == pytest.approx(4.5, abs=1.0)

@@ -59,7 +59,7 @@ from smoothflight.control.pid import INTEGRAL, STATE_SIZE, PidGains, PidLimits, 
 from smoothflight.control.schedule import GainTable, SchedulerState, schedule_step
 
 U, V, W, P, Q, R, PHI, THETA, PSI, A1, B1, OMEGA, X, Y, Z = range(15)
-"""Indices of the vehicle state, in the order of ARCHITECTURE.md."""
+"""Indices of the vehicle state, in the order of docs/architecture.md."""
 
 LOOPS = ("pos_n", "pos_e", "vel_n", "vel_e", "roll", "pitch", "alt", "climb", "yaw", "gov")
 """The PID array, in the order of every gain set."""

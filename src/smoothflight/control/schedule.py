@@ -33,7 +33,7 @@ MODE_NAMES = (
     "Pilot_assist",
     "End",
 )
-"""The flight modes m_0 = 0 … 9 (§6, ARCHITECTURE.md), by index."""
+"""The flight modes m_0 = 0 … 9 (§6, docs/architecture.md), by index."""
 
 
 def hermite_blend(tau: float) -> float:

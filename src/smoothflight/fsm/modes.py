@@ -1,4 +1,4 @@
-"""The set S of §6 and the flight-mode code m₀ each state reports (ARCHITECTURE.md)."""
+"""The set S of §6 and the flight-mode code m₀ each state reports (docs/architecture.md)."""
 
 from __future__ import annotations
 

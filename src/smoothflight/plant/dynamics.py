@@ -1,6 +1,6 @@
 """The X-Cell derivative ẋ = f(x, δ, wind) (paper Eq. 1, S1 §15.3–15.4), compiled with numba.
 
-Evaluation order (reference §2.13): air-relative speeds, main-rotor inflow and thrust, torque,
+Evaluation order (docs/plant.md, model summary): air-relative speeds, main-rotor inflow and thrust, torque,
 flapping, main-rotor forces, wake factor, tail rotor, fin, stabilizer, fuselage, engine and
 governor, rotor speed, rigid body, kinematics.
 

@@ -1,4 +1,4 @@
-"""State and input vectors of the plant (paper Eq. 1, ARCHITECTURE.md order) and their names.
+"""State and input vectors of the plant (paper Eq. 1, the order of docs/architecture.md) and their names.
 
 State: the paper's twelve [u, v, w, p, q, r, φ, θ, ψ, a1, b1, Ω], then NED position [x, y, z] of
 the c.g., the governor integrator ω_i (S1 §15.4.2) and the fuel mass on board. Body velocities

@@ -1,6 +1,6 @@
 """The true motion a sensor sees: position, velocity, attitude, body rates and specific force.
 
-Frames as ARCHITECTURE.md: NED world, body x forward / y right / z down, Euler angles (φ, θ, ψ)
+Frames as docs/architecture.md: NED world, body x forward / y right / z down, Euler angles (φ, θ, ψ)
 in the Z-Y-X order, so a body vector b maps to the world as ``R(φ, θ, ψ) @ b``.
 """
 

@@ -101,7 +101,7 @@ class Envelope:
     Tilt: |φ| and |θ| ≤ 60°, twice the steepest attitude any example mission asks for and far
     beyond the linearised design. Speed: |(u, v, w)| ≤ 20 m/s, the model's validity envelope
     (``plant.trim.MAX_TRIM_SPEED_MPS``, S1 §15.1). Distance: the vehicle within 20 m of x_fsm,
-    ten times the worst corner excursion of a non-smooth square (reference/control-notes.md).
+    ten times the ≈ 2 m worst corner excursion of a non-smooth square under a PID cascade.
     """
 
     max_tilt_rad: float = math.radians(60.0)
