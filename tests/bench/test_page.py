@@ -68,6 +68,7 @@ def test_only_what_was_measured_is_shown_and_unknown_figures_are_kept():
         ("campaign_paper_simulated_s", 71648.0, "71,648 s"),
         ("plant_compile_s", 9.31, "9.31 s"),
         ("fsm_ticks_complex", 27956.0, "27,956"),
+        ("ekf_step_us_p99", 12600.0, "12,600 µs"),
     ],
 )
 def test_values_carry_the_unit_their_key_names(key, value, shown):

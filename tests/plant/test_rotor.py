@@ -150,7 +150,8 @@ def _steady_flap(u_a, v_a, w_a=0.0, d_lon=0.0, d_lat=0.0, theta0=0.1, lam=0.034)
 
 
 def test_side_speed_tilts_the_disc_away_from_the_oncoming_air():
-    # Decision (docs/plant.md, lateral dihedral sign): moving right (v_a > 0, air from the right) flaps the disc left.
+    # Decision (docs/plant.md, lateral dihedral sign): moving right (v_a > 0, air from the right)
+    # flaps the disc left.
     _, b1 = _steady_flap(0.0, 5.0)
     assert b1 < 0.0
     # and by the same amount as forward speed tilts it back: −2K_μ(4θ0/3 − λ0) v_a/ΩR.

@@ -109,7 +109,7 @@ def format_value(key: str, value: float | str | int) -> str:
     if not math.isfinite(value):
         return str(value)
     if "_us" in key:
-        return f"{value:.3g} µs"
+        return f"{value:,.0f} µs" if abs(value) >= 1000 else f"{value:.3g} µs"
     if key.endswith("_ms"):
         return f"{value:.3g} ms"
     if key.endswith(("_rtf", "_rtf_cpu", "_2substeps")):
