@@ -1,4 +1,4 @@
-"""Issue 8 §1: every output file is written atomically. A write interrupted at any point leaves no
+"""Every output file is written atomically. A write interrupted at any point leaves no
 file (or the old one, whole), an operating-system failure is one OutputError naming the file, and
 no module of the package writes a file any other way."""
 

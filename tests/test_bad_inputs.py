@@ -1,4 +1,4 @@
-"""Issue 8 §1: every bad input of the catalogue (tests/bad_inputs/manifest.yaml) is refused by every
+"""Every bad input of the catalogue (tests/bad_inputs/manifest.yaml) is refused by every
 command that reads missions with one line naming the file, item and rule, exit code 2, no
 traceback and no output file; plus the inputs too large or too deep to keep as files."""
 

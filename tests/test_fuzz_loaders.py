@@ -1,4 +1,4 @@
-"""Issue 8 §1: property-based fuzzing of every mission reader and of mission validation. Whatever
+"""Property-based fuzzing of every mission reader and of mission validation. Whatever
 the input, the only exception that may come out is the project's own SmoothflightError (and
 then its message is one line naming the file), and an accepted mission keeps every rule."""
 

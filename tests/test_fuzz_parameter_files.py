@@ -1,4 +1,4 @@
-"""Issue 8 §1: property-based fuzzing of the parameter-file loaders — the X-Cell parameters, the
+"""Property-based fuzzing of the parameter-file loaders — the X-Cell parameters, the
 gains, the rotor-speed climb, the spin and the sensors. Whatever the file, the only exception that
 may come out is the project's own SmoothflightError, one line starting with the file's path."""
 

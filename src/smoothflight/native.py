@@ -2,7 +2,7 @@
 
 A numba dispatcher works out the type of every argument on each call to pick the compiled
 version: ≈ 0.3 µs a call plus ≈ 0.1 µs per array, ≈ 0.02 µs per number. The closed loop makes
-two such calls a tick with 48 arguments between them, ≈ 2 µs of a 20 µs budget (issue 5).
+two such calls a tick with 48 arguments between them, ≈ 2 µs of the 20 µs a tick that 1,000× real time leaves.
 A function compiled for one explicit signature has a single native entry point, the function
 the dispatcher itself ends up calling; :func:`entry` returns it.
 

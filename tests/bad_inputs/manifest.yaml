@@ -1,4 +1,4 @@
-# The catalogue of bad inputs (issue 8, section 1): every file here must be refused by every
+# The catalogue of bad inputs (docs/robustness.md): every file here must be refused by every
 # command listed (default: plan, render, convert and fly) with exit code 2 and one line on stderr
 #   smoothflight COMMAND: error: FILE: ITEM: RULE...
 # and no output file. `item: null` marks a rule about the whole file (no item to name).

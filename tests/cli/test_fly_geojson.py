@@ -1,4 +1,4 @@
-"""``fly --geojson`` (issue 7): the flown path joins the waypoints and the smooth path, in WGS-84."""
+"""``fly --geojson``: the flown path joins the waypoints and the smooth path, in WGS-84."""
 
 from __future__ import annotations
 

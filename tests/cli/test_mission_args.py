@@ -1,5 +1,5 @@
 """The MISSION argument shared by plan, render and fly: QGroundControl items not flown are warned
-about on stderr, and refused with --strict (issue 7)."""
+about on stderr, and refused with --strict."""
 
 from __future__ import annotations
 

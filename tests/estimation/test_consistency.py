@@ -1,4 +1,4 @@
-"""The filter is consistent (issue 9 §4): over seeded Monte-Carlo runs the average NEES stays in
+"""The filter is consistent: over seeded Monte-Carlo runs the average NEES stays in
 its two-sided 95 % χ² band.
 
 If the filter is consistent, each run's NEES ε_k ~ χ²(15) and the M-run average ε̄_k satisfies

@@ -1,4 +1,4 @@
-"""What issue 9 §4 asks of the filter in flight: errors shrink with the sensor noise, a 5 s GPS
+"""What the filter does in flight: errors shrink with the sensor noise, a 5 s GPS
 outage in hover stays bounded and recovers, the sonar counts only in range, runs are repeatable."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The filter on the real X-Cell plant (issue 9 §4, before the simulator exists): open loop from
+"""The filter on the real X-Cell plant (without the simulator): open loop from
 the trimmed hover, with a lateral-cyclic doublet that rolls the vehicle and sets it drifting,
 the sensors reading the plant's state and state derivative."""
 

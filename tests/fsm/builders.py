@@ -1,7 +1,7 @@
 """Hand-built plans for the FSM tests: straight segments whose lengths and times are closed forms.
 
 Every segment is a straight line in u (so l_i is the chord and u = l / l_i is exact) with a
-constant or linear speed schedule (so t_i = l/v or l ln(v1/v0)/(v1 − v0), issue 2).
+constant or linear speed schedule (so t_i = l/v or l ln(v1/v0)/(v1 − v0), Eq. 4).
 """
 
 from __future__ import annotations

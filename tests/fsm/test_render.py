@@ -24,7 +24,7 @@ SEGMENT_MODES = (Mode.TAKEOFF, Mode.WP_FOLLOW, Mode.WP_LAND)
 
 
 def check_invariants(rendering):
-    """Every property §6 and issue 3 promise for a render with every report met."""
+    """Every property §6 and docs/fsm.md promise for a render with every report met."""
     plan = rendering.plan
     mission = plan.mission
     modes, i, u, dist = rendering.mode, rendering.i, rendering.u, rendering.l

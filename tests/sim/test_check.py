@@ -1,4 +1,4 @@
-"""The per-flight checks of issue 5 §4 on hand-built logs (each check must fire on its fault)."""
+"""The per-flight checks (sim.check) on hand-built logs (each check must fire on its fault)."""
 
 from __future__ import annotations
 

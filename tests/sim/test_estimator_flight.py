@@ -1,4 +1,4 @@
-"""Closed-loop flights on the EKF estimate (issue 9 §3–4): completion in the paper's wind, the log's
+"""Closed-loop flights on the EKF estimate: completion in the paper's wind, the log's
 estimate and error columns, determinism, the sensors' own seed, the sonar for Descent, the CLI."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Faults in flight (issue 8 §2): each fault's per-tick effect, and what a flight with it does.
+"""Faults in flight: each fault's per-tick effect, and what a flight with it does.
 
 Flights use a short hop (take off to 4 m, hover 8 s, land) so the file stays fast; the table of
 docs/faults.md flies the example missions.

@@ -1,4 +1,4 @@
-"""Cost of the estimator per IMU tick (issue 9 §4): one EKF ``step`` (prediction plus whatever
+"""Cost of the estimator per IMU tick: one EKF ``step`` (prediction plus whatever
 aiding sensors reported that tick), and the sensor suite's ``sense`` beside it.
 
 The readings come from a 3 m hover on the closed-form trajectory, so the sonar is in range and

@@ -3,7 +3,7 @@
 Every tick of a render (Off to End, ``examples/complex.yaml``'s waypoints, every report met) is
 timed on its own with ``perf_counter_ns`` around ``step`` only, the garbage collector paused; the
 figures are the median and 99th percentile over all ticks of the best of REPEATS renders (by
-median), so they include the timer's own ~0.1 µs. The goal is ≤ 10 µs per tick (issue 3).
+median), so they include the timer's own ~0.1 µs. The goal is ≤ 10 µs per tick (docs/performance.md).
 """
 
 from __future__ import annotations

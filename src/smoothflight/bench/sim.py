@@ -1,11 +1,11 @@
-"""Closed-loop speed (issue 5 §5): simulated seconds per wall second on the complex example.
+"""Closed-loop speed: simulated seconds per wall second on the complex example.
 
 - ``closed_loop_rtf``: ``sim.loop.fly`` on ``examples/complex.yaml`` (sr, 1 m/s turning wind,
   seed 0, 4 RK4 sub-steps per 0.02 s tick), logging included, best of three runs after one
   warm-up flight (numba functions loaded), on the one core the process runs on.
 - ``closed_loop_rtf_cpu``: the same per CPU second of the process (best of the same runs): what
-  one core delivers when the virtual machine's cores are shared, as this one's are (the
-  hypervisor's steal time counts in wall time, not in the process's CPU time).
+  one core delivers when the machine's cores are shared (time the process waits for a core
+  counts in wall time, not in its CPU time).
 - ``closed_loop_tick_us``: the same run's wall time per tick.
 - ``closed_loop_rtf_2substeps``: the same with 2 RK4 sub-steps of 0.01 s (S1's own step, the
   plant's largest accepted sub-step).

@@ -1,4 +1,4 @@
-"""The fault options of ``smoothflight fly`` (issue 8 §2): each takes KEY=VALUE pairs separated by commas.
+"""The fault options of ``smoothflight fly``: each takes KEY=VALUE pairs separated by commas.
 
     --gust speed=5,t=20[,from=270][,elev=0][,shape=cos|step][,rise=1][,hold=3]   (repeatable)
     --turbulence light|moderate|severe | w20=M/S[,airspeed=5][,alt=10]

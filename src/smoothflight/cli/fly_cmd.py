@@ -1,7 +1,7 @@
 """``smoothflight fly``: fly a mission on the X-Cell model in the paper's wind and report §7's metrics.
 
-``--estimator ekf`` flies the FSM and the autopilot on the EKF's estimate from the simulated sensors
-(issue 9); the default ``none`` flies them on the true state, as the paper's tests.
+``--estimator ekf`` flies the FSM and the autopilot on the EKF's estimate from the simulated sensors;
+the default ``none`` flies them on the true state, as the paper's tests.
 
 Exit status: 0 when the mission ended as planned, 1 when the run stopped short (the safety
 monitor or the time limit; the log and plot are still written), 2 on bad input.

@@ -3,7 +3,7 @@
 # _per_rts = per square-root second (random-walk intensity). Every rate must divide the IMU rate
 # and the GPS latency must be a whole number of IMU periods, because the suite counts IMU ticks.
 imu:
-  rate_hz: 50.0                                 # one sample per control tick Ts = 0.02 s (issue 9: "plant-input rate")
+  rate_hz: 50.0                                 # one sample per control tick Ts = 0.02 s (the plant-input rate)
   gyro_noise_density_rad_s_per_rthz: 3.0e-4    # MEMS ~9e-5 (0.005 deg/s/rtHz) inflated x3 for rotor vibration
   gyro_bias_turn_on_rad_s: 0.01                # about 0.6 deg/s run-to-run bias
   gyro_bias_walk_rad_s_per_rts: 2.0e-5         # 1-sigma drift of about 0.04 deg/s after 1000 s

@@ -1,4 +1,4 @@
-"""State estimation (Fig. 2, issue 9 §2): an error-state extended Kalman filter on the sensor suite.
+"""State estimation (Fig. 2): an error-state extended Kalman filter on the sensor suite.
 
 ``initialise_at_rest`` (Off/Ground, §6.1), then one ``step`` per IMU tick; ``estimate_as_plant_state``
 hands x̂ to the autopilot in the plant's state order.

@@ -43,7 +43,7 @@ class CampaignOptions:
     examples_dir: Path
     ends: EndTangents = PAPER_ENDS
     estimator: str = "none"
-    """What every run flies on: "none" (the true state, §7) or "ekf" (the estimate, issue 9)."""
+    """What every run flies on: "none" (the true state, §7) or "ekf" (the estimate)."""
 
 
 @dataclass(frozen=True)

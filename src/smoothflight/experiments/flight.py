@@ -46,7 +46,7 @@ TRACE_EVERY = 5
 @dataclass(frozen=True)
 class RunSpec:
     """What one run flies: the scenario, the configuration's name, the wind seed, the spline's end
-    tangents, whether to keep a trace, and what the FSM and autopilot fly on (issue 9: "none", the
+    tangents, whether to keep a trace, and what the FSM and autopilot fly on ("none", the
     true state as §7, or "ekf", the estimate; the sensors' seed derives from the run's)."""
 
     scenario: Scenario

@@ -241,7 +241,7 @@ def summary_blocks(info: RunInfo, table: MetricTable, records: Mapping[RunKey, R
         + (
             "Estimation off (true state), as §7.1."
             if info.estimator == "none"
-            else f"Flown on the estimate ({info.estimator}: sensors and Kalman filter, issue 9); "
+            else f"Flown on the estimate ({info.estimator}: sensors and Kalman filter); "
             "E is the true vehicle's error against the reference."
         ),
         f"Backend: {info.backend}; wall time {info.wall_s:.1f} s ({info.cached} runs from the cache; "

@@ -240,9 +240,9 @@ def advance_u(c: Curve, u0: float, ds: float) -> float:
 
     Only the step is integrated, so the cost does not grow along the segment. Newton stops once
     a correction is below NEWTON_SETTLED × ds: the corrected u then errs by about the square of
-    that, far below ARC_TOLERANCE, so the position stays at distance l along the curve (issue 2's
-    arc-length rendering, done incrementally). Bisection takes over where |p'| vanishes. The
-    Newton loop is compiled (numba): in Python it was 40 % of the FSM's tick.
+    that, far below ARC_TOLERANCE, so the position stays at distance l along the curve (arc-length
+    rendering, done incrementally). Bisection takes over where |p'| vanishes. The
+    Newton loop is compiled (numba): in Python it would be 40 % of the FSM's tick.
     """
     return _advance_u(c.packed, u0, ds)
 

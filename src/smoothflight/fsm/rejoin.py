@@ -1,4 +1,4 @@
-"""The segment that takes the vehicle back to the mission after Pilot_assist (issue 3).
+"""The segment that takes the vehicle back to the mission after Pilot_assist (§6.5).
 
 It starts where the vehicle was stopped and ends at the waypoint the interrupted segment was
 flying to, arriving along the plan's own end tangent, so the next segment follows with no kink.

@@ -2,8 +2,8 @@
 
 Every tick on a segment the machine advances l and u, evaluates p_xi(u) and p_vi, and forms the
 velocity and heading references from the step (``fsm.step._segment`` holds the transitions and
-guards around it). That arithmetic is one compiled call here: done in Python it was 3.8 µs of
-the FSM's 5.7 µs tick, and the closed loop has 20 µs a tick in all at 1,000× real time (issue 5).
+guards around it). That arithmetic is one compiled call here: in Python it costs about as much as
+the rest of the FSM's tick, and the closed loop has 20 µs a tick in all at 1,000× real time.
 The numbers are those of the plain-Python tick (no fastmath; libm's atan2, sin and cos), so a
 render or a flight is the same, bit for bit.
 

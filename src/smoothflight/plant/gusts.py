@@ -23,7 +23,7 @@ import numpy as np
 from smoothflight.plant.errors import PlantError
 
 MAX_GUST_SPEED_MPS = 5.0
-"""The strongest discrete gust accepted (issue 8: gusts up to 5 m/s)."""
+"""The strongest discrete gust accepted (the fault table flies gusts up to 5 m/s)."""
 
 
 class GustShape(StrEnum):

@@ -1,4 +1,4 @@
-"""Sensor models (issue 9 §1): IMU, GPS, magnetometer, barometer and the Descent state's sonar (§6.5).
+"""Sensor models: IMU, GPS, magnetometer, barometer and the Descent state's sonar (§6.5).
 
 ``start_suite`` and ``sense`` run them on the IMU clock from ``TrueKinematics``; parameters come
 from ``data/sensors.yaml`` through ``load_sensor_params``.

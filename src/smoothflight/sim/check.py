@@ -1,4 +1,4 @@
-"""What every flight must show (issue 5 §4), as pure checks of a log, and the full matrix runner.
+"""What every flight must show, as pure checks of a log, and the full matrix runner.
 
 ``flight_problems(log)`` lists what is wrong with a flight (empty when nothing is):
 

@@ -1,4 +1,4 @@
-"""The estimator in the loop (Fig. 2, issue 9 §3): the sensors see the true plant, the EKF turns
+"""The estimator in the loop (Fig. 2): the sensors see the true plant, the EKF turns
 their readings into x̂, and the FSM and the autopilot fly on x̂ while the plant integrates x.
 
 One call of :meth:`LoopEstimator.see` per control tick k (the packaged IMU runs at 1/T_s, so one

@@ -1,4 +1,4 @@
-"""The fault table (issue 8 §3): every fault class and intensity flown on short missions and seeds.
+"""The fault table: every fault class and intensity flown on short missions and seeds.
 
 Each run ends one of three ways (:func:`outcome`):
 

@@ -1,4 +1,4 @@
-"""Faults in flight (issue 8 §2) as frozen values, and what each does to one tick of the loop.
+"""Faults in flight as frozen values, and what each does to one tick of the loop.
 
 A flight's faults are one ``Faults`` value in ``SimSettings``; the loop prepares it once
 (:func:`prepare`) and applies it at four marked points of the tick:

@@ -126,9 +126,9 @@ class SimSettings:
     fsm: FsmConfig = field(default_factory=FsmConfig)
     envelope: Envelope = field(default_factory=Envelope)
     estimator: EstimatorSettings = field(default_factory=EstimatorSettings)
-    """What the FSM and the autopilot fly on: the true state (default) or the EKF's x̂ (issue 9)."""
+    """What the FSM and the autopilot fly on: the true state (default) or the EKF's x̂."""
     faults: flt.Faults = field(default_factory=flt.Faults)
-    """Faults injected in flight (issue 8, ``sim.faults``); none by default."""
+    """Faults injected in flight (``sim.faults``); none by default."""
     health: HealthLimits = field(default_factory=HealthLimits)
     """Where the onboard monitor commands the FSM's safe landing (``sim.health``)."""
     time_margin_ratio: float = 0.25
@@ -375,7 +375,7 @@ def fly(
             bad = [st.STATE_NAMES[j] for j, value in enumerate(xs) if not math.isfinite(value)]
             end, detail = EndReason.NOT_FINITE, f"state not finite at t = {k * ts:.2f} s ({', '.join(bad)})"
             break
-        # Estimator hook (issue 9, sim/estimator.py): the FSM and the autopilot see xc, the plant,
+        # Estimator hook (sim/estimator.py): the FSM and the autopilot see xc, the plant,
         # the safety monitor and the log keep the true xs. Without an estimator xc is xs.
         xc, height_agl = xs, math.nan
         if estimator is not None:

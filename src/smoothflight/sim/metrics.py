@@ -18,7 +18,7 @@ figures as the run that wrote it.
 - Control effort: the standard deviation (population, ddof = 0) and max |δ| of δ_col, δ_lon,
   δ_lat, δ_ped over the same samples (§7.1, Fig. 7).
 
-A run on the estimate (issue 9) adds, over the same samples, E of the estimate (Eq. 6–7 with x̂ in
+A run on the estimate adds, over the same samples, E of the estimate (Eq. 6–7 with x̂ in
 place of x: the tracking error the autopilot believed it had, beside the true one of
 ``flight_metrics``) and the estimation error: RMS of |p − p̂|, |v − v̂| and of the attitude error
 angle |δθ|, and the mean NEES.

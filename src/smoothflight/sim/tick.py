@@ -17,7 +17,7 @@ servos' positions into the control vector itself, and calls :func:`record_and_ad
 
 Why compiled: every crossing from Python into numba costs ≈ 0.3 µs plus ≈ 0.1 µs per array and
 ≈ 0.02 µs per number passed, and packing the log row from Python ≈ 1.4 µs; the tick has 20 µs
-in all at 1,000× real time (issue 5). The arithmetic is the plain-Python tick's (no fastmath
+in all at 1,000× real time. The arithmetic is the plain-Python tick's (no fastmath
 here; the cascade and the plant keep their own settings), so the log is the same, bit for bit.
 """
 
