@@ -6,7 +6,7 @@ each completed and passed ``sim.check.flight_problems``, the position error √(
 of both (the true vehicle against x_fsm), that of x̂ against x_fsm, the RMS estimation errors, the
 mean NEES and the cost per tick of both loops, then a Markdown table for docs/estimation.md.
 
-Usage: ``.venv/bin/python tools/estimator_flights.py [--configs sr ...] [--seeds N] [--workers N]
+Usage (from a checkout): ``python tools/estimator_flights.py [--configs sr ...] [--seeds N] [--workers N]
 [MISSION.yaml ...]`` (default: examples/*.yaml, all five configurations, seed 0, 2 workers).
 """
 

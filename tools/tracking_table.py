@@ -1,7 +1,7 @@
 """The README's tracking table: position error √(E_x² + E_y² + E_z²) and mean yaw error E_ψ per
 mission and configuration, in the paper's 1 m/s turning wind.
 
-    .venv/bin/python tools/tracking_table.py [--seed 0] [--workers 2] [MISSION ...]
+    python tools/tracking_table.py [--seed 0] [--workers 2] [MISSION ...]
 
 Prints a Markdown table (one row per mission, one column per configuration nn, nr, sn, sr, ss).
 """
