@@ -193,7 +193,7 @@ def fly_case(job: tuple[str, int, int]) -> dict:
 
 
 def markdown(results: list[dict], command: str) -> str:
-    """The table: fault, intensity, runs tried, completed, ended safely, lost."""
+    """The table: fault, intensity, runs flown, completed, ended safely, lost."""
     lines = [
         "| fault | intensity | bound | runs | completed | ended safely | lost |",
         "|---|---|---|---|---|---|---|",
