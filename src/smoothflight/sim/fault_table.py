@@ -1,4 +1,4 @@
-"""The fault table (issue 8 §3): every fault class and intensity flown on short missions and seeds.
+"""The fault table: every fault class and intensity flown on short missions and seeds.
 
 Each run ends one of three ways (:func:`outcome`):
 
@@ -193,7 +193,7 @@ def fly_case(job: tuple[str, int, int]) -> dict:
 
 
 def markdown(results: list[dict], command: str) -> str:
-    """The table: fault, intensity, runs tried, completed, ended safely, lost."""
+    """The table: fault, intensity, runs flown, completed, ended safely, lost."""
     lines = [
         "| fault | intensity | bound | runs | completed | ended safely | lost |",
         "|---|---|---|---|---|---|---|",
