@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from smoothflight import atomic
-from smoothflight.atomic import atomic_open, atomic_save, atomic_write_text
+from smoothflight.atomic import atomic_open, atomic_save, atomic_write_text, output_folder
 from smoothflight.cli.main import main
 from smoothflight.errors import OutputError, SmoothflightError
 
@@ -56,7 +56,7 @@ def test_a_write_stopped_half_way_leaves_the_old_state(tmp_path, old, stop):
 
 
 def test_a_complete_write_replaces_the_file_whole(tmp_path):
-    target = tmp_path / "deep" / "folder" / "out.txt"
+    target = tmp_path / "out.txt"
     atomic_write_text(target, NEW)
     assert target.read_text() == NEW
     atomic_write_text(target, OLD)
@@ -111,8 +111,8 @@ def test_a_full_disk_is_an_output_error_and_keeps_the_old_file(tmp_path, monkeyp
 def test_an_unwritable_path_is_an_output_error(tmp_path, case):
     if case == "parent-is-a-file":
         (tmp_path / "file").write_text(OLD)
-        target = tmp_path / "file" / "sub" / "out.txt"
-        reasons = {os.strerror(errno.ENOTDIR), os.strerror(errno.EEXIST)}
+        target = tmp_path / "file" / "out.txt"
+        reasons = {f"the folder {tmp_path / 'file'} is not a folder"}
     else:
         target = tmp_path / "folder"
         target.mkdir()
@@ -250,3 +250,60 @@ def test_the_scan_finds_direct_writes():
         ]
     )
     assert _direct_writes(ast.parse(source)) == [1, 2, 3, 4, 5, 6]
+
+
+@pytest.mark.parametrize("depth", [1, 2], ids=["missing-folder", "missing-parent-of-folder"])
+def test_a_missing_folder_is_refused_and_not_created(tmp_path, depth):
+    folder = tmp_path.joinpath(*["missing"] * depth)
+    target = folder / "out.txt"
+    with pytest.raises(OutputError) as caught:
+        atomic_write_text(target, NEW)
+    assert str(caught.value) == f"{target}: cannot write: the folder {folder} does not exist"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_an_output_folder_is_made_only_inside_one_that_exists(tmp_path):
+    made = output_folder(tmp_path / "made")
+    assert made.is_dir()
+    assert output_folder(made) == made  # an existing folder is kept
+    with pytest.raises(OutputError) as caught:
+        output_folder(tmp_path / "missing" / "made")
+    assert str(caught.value) == (
+        f"{tmp_path / 'missing' / 'made'}: cannot write: the folder {tmp_path / 'missing'} does not exist"
+    )
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["made"]
+
+
+MISSING_FOLDER_OUTPUTS = {
+    "plan --plot": lambda mission, out: ["plan", mission, "--plot", out("plan.png")],
+    "plan --geojson": lambda mission, out: ["plan", mission, "--geojson", out("plan.geojson")],
+    "render --csv": lambda mission, out: ["render", mission, "--csv", out("render.csv")],
+    "render --plot": lambda mission, out: ["render", mission, "--plot", out("render.png")],
+    "convert": lambda mission, out: ["convert", mission, out("converted.json")],
+    "fly --log": lambda mission, out: ["fly", mission, "--log", out("flight.csv")],
+    "fly --plot": lambda mission, out: ["fly", mission, "--plot", out("flight.png")],
+    "fly --geojson": lambda mission, out: ["fly", mission, "--geojson", out("flight.geojson")],
+    "campaign --out": lambda mission, out: [
+        "campaign", "--suite", "quick", "--workers", "1", "--out", out("campaign")
+    ],
+}
+"""Every output option of the command line, pointed into a folder that does not exist."""
+
+
+@pytest.mark.parametrize("name", sorted(MISSING_FOLDER_OUTPUTS))
+def test_every_output_into_a_missing_folder_is_one_line_exit_2_and_creates_nothing(tmp_path, capsys, name):
+    mission = tmp_path / "hop.plan"
+    (tmp_path / "hop.yaml").write_text(HOP)
+    assert main(["convert", str(tmp_path / "hop.yaml"), str(mission), "--home=47.397742,8.545594,488"]) == 0
+    capsys.readouterr()
+    before = sorted(tmp_path.iterdir())
+    missing = tmp_path / "no" / "such"
+    argv = MISSING_FOLDER_OUTPUTS[name](str(mission), lambda file_name: str(missing / file_name))
+    assert main(argv) == 2
+    captured = capsys.readouterr()
+    target = argv[-1]
+    folder = Path(target).parent
+    reason = f"cannot write: the folder {folder} does not exist"
+    assert captured.err == f"smoothflight {argv[0]}: error: {target}: {reason}\n"
+    assert captured.out == ""
+    assert sorted(tmp_path.iterdir()) == before

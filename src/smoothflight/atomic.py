@@ -1,9 +1,13 @@
 """Atomic output: write to a temporary file beside the target, then rename over it, so an
-interrupted run never leaves a half-written file and an old file is only replaced by a whole one."""
+interrupted run never leaves a half-written file and an old file is only replaced by a whole one.
+
+Outputs go only into folders that exist: a mistyped folder is refused, as a missing input is,
+rather than created wherever the path points."""
 
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import stat
 import tempfile
@@ -14,17 +18,43 @@ from typing import IO
 from smoothflight.errors import OutputError
 
 
+def _require_parent(target: Path) -> None:
+    folder = target.parent
+    if not folder.is_dir():
+        what = "is not a folder" if folder.exists() else "does not exist"
+        raise OutputError(str(target), f"cannot write: the folder {folder} {what}")
+
+
+def require_folder(path: str | Path) -> None:
+    """Refuse an output file ``path`` whose folder does not exist (or is no folder), or that is a folder."""
+    target = Path(path)
+    _require_parent(target)
+    if target.is_dir():
+        raise OutputError(str(target), f"cannot write: {os.strerror(errno.EISDIR)}")
+
+
+def output_folder(path: str | Path) -> Path:
+    """The output folder ``path``, created if it is new; its parent must exist, as a file's folder must."""
+    folder = Path(path)
+    _require_parent(folder)
+    try:
+        folder.mkdir(exist_ok=True)
+    except OSError as error:
+        raise OutputError(str(folder), f"cannot write: {error.strerror or error}") from None
+    return folder
+
+
 @contextlib.contextmanager
 def atomic_open(path: str | Path, mode: str = "w", encoding: str | None = "utf-8") -> Iterator[IO]:
     """Open a temporary file in the target's folder; on success it replaces ``path``.
 
-    An operating-system failure (no permission, no space, the target is a folder) becomes an
-    :class:`OutputError` naming the file, so the command line reports it in one line.
+    A missing folder (:func:`require_folder`) or an operating-system failure (no permission, no
+    space) becomes an :class:`OutputError` naming the file, so the command line reports it in one line.
     """
     target = Path(path)
     binary = "b" in mode
+    require_folder(target)
     try:
-        target.parent.mkdir(parents=True, exist_ok=True)
         fd, temp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
     except OSError as error:
         raise OutputError(str(target), f"cannot write: {error.strerror or error}") from None

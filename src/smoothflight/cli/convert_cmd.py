@@ -7,6 +7,7 @@ import dataclasses
 import math
 import sys
 
+from smoothflight.atomic import require_folder
 from smoothflight.errors import MissionError
 from smoothflight.formats import import_mission
 from smoothflight.formats.writers import FORMAT_BY_SUFFIX, format_of, write_mission
@@ -52,6 +53,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     format_of(args.out)
+    require_folder(args.out)
     home = parse_home(args.home) if args.home is not None else None
     imported = import_mission(args.mission, strict=args.strict)
     for warning in imported.warnings:

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from smoothflight.atomic import atomic_save
+from smoothflight.atomic import atomic_save, require_folder
 from smoothflight.cli.fault_args import add_fault_arguments, faults_from_args
 from smoothflight.cli.mission_args import add_mission_arguments, load_for_flight
 from smoothflight.cli.plan_plot import plot_format
@@ -165,6 +165,9 @@ def run(args: argparse.Namespace) -> int:
     options = plan_options(args)
     _output_path("--log", args.log, LOG_SUFFIXES)
     fmt = plot_format(args.plot) if args.plot else None
+    for output in (args.log, args.plot, args.geojson):
+        if output:
+            require_folder(output)
     settings = SimSettings(
         wind_mps=parse_wind(args.wind),
         seed=parse_seed(args.seed),

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 
+from smoothflight.atomic import require_folder
 from smoothflight.cli.mission_args import add_mission_arguments, load_for_flight
 from smoothflight.cli.smoothing_args import add_smoothing_arguments, options_from_args
 from smoothflight.trajectory.build import build_plan
@@ -64,6 +65,9 @@ def run(args: argparse.Namespace) -> int:
         from smoothflight.cli.plan_plot import plot_format
 
         plot_format(args.plot)
+    for output in (args.plot, args.geojson):
+        if output:
+            require_folder(output)
     plan = build_plan(load_for_flight(args), options)
     if args.geojson:
         from smoothflight.formats.geojson import write_geojson

@@ -6,7 +6,7 @@ import argparse
 import io
 from typing import IO
 
-from smoothflight.atomic import atomic_save, atomic_write_text
+from smoothflight.atomic import atomic_save, atomic_write_text, require_folder
 from smoothflight.cli.mission_args import add_mission_arguments, load_for_flight
 from smoothflight.cli.smoothing_args import (
     add_render_argument,
@@ -59,6 +59,9 @@ def parse_ts(text: str) -> float:
 def run(args: argparse.Namespace) -> int:
     options = options_from_args(args)
     config = FsmConfig(ts_s=parse_ts(args.ts), render=render_mode_from_args(args))
+    for output in (args.csv, args.plot):
+        if output:
+            require_folder(output)
     mission = load_for_flight(args)
     rendering = render_plan(build_plan(mission, options), config)
     if args.csv:

@@ -79,5 +79,8 @@ class RunCache:
 
     def store(self, record: RunRecord, fingerprint: str) -> None:
         data = to_npz_bytes(record, fingerprint)
-        with atomic_open(self.path(record.key), "wb") as handle:
+        path = self.path(record.key)
+        # The cache's own layout under the campaign's output folder, which exists.
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with atomic_open(path, "wb") as handle:
             handle.write(data)

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TextIO
 
-from smoothflight.atomic import atomic_write_text
+from smoothflight.atomic import atomic_write_text, output_folder
 from smoothflight.experiments import flight
 from smoothflight.experiments.cache import RunCache
 from smoothflight.experiments.claims import ClaimResult, evaluate_all
@@ -71,7 +71,7 @@ def run_campaign(
     start = time.monotonic()
     scenarios = load_suite(options.suite, options.examples_dir)
     keys = run_keys(options.suite, options.seeds)
-    out = Path(options.out_dir)
+    out = output_folder(options.out_dir)
     cache = RunCache(out / "cache")
     records, cached = run_all(
         keys, scenarios, run_fn, cache, options.backend, stream, options.ends, TRACE_SEED, options.estimator
@@ -86,6 +86,7 @@ def run_campaign(
     )
     drawers = options.backend.workers if isinstance(options.backend, LocalPool) else default_workers()
     blocks = build_report(info, table, claims, records, scenarios, TRACE_SEED, drawers)
+    output_folder(out / "figures")
     for block in blocks:
         if isinstance(block, Image):
             save_png(block.png, out / "figures" / block.name)

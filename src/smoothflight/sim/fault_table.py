@@ -33,8 +33,9 @@ from pathlib import Path
 
 import numpy as np
 
-from smoothflight.atomic import atomic_write_text
+from smoothflight.atomic import atomic_write_text, require_folder
 from smoothflight.control.gains import load_config
+from smoothflight.errors import OutputError
 from smoothflight.formats import load_mission
 from smoothflight.plant.gusts import Gust, GustShape
 from smoothflight.sim.configurations import configuration
@@ -226,6 +227,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--list", action="store_true", help="list the cases and exit")
     parser.add_argument("--markdown", metavar="FILE", help="also write the table to FILE")
     args = parser.parse_args(argv)
+    if args.markdown:
+        try:
+            require_folder(args.markdown)
+        except OutputError as error:
+            parser.error(str(error))
     if args.list:
         for index, case in enumerate(CASES):
             print(f"{index:2d}  {case.fault}: {case.intensity}")
