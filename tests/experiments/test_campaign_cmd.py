@@ -62,6 +62,11 @@ def test_campaign_command_runs_the_quick_suite(tmp_path, monkeypatch, capsys):
     assert out.startswith("15 runs in ")  # quick: 3 scenarios × 5 configurations × 1 seed
     assert "campaign [" in err and err.rstrip().endswith("done")
     assert len((tmp_path / "metrics.csv").read_text().splitlines()) == 1 + 15 * 20
+    # One seed: no noise estimate, so no claim is judged, and none is "not reproduced".
+    verdicts = out.splitlines()[0].partition("claims: ")[2]
+    assert set(re.findall(r"\d+ ([a-z ()]+?)(?:,|$)", verdicts)) == {"no verdict (one seed)", "not tested"}
+    report = (tmp_path / "report.md").read_text()
+    assert "one seed: no noise estimate" in report and "are within the seeds' noise" not in report
 
 
 @pytest.mark.parametrize(

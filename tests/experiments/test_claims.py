@@ -218,3 +218,29 @@ def test_equal_flights_are_ties_not_wins():
     assert result.verdict is Verdict.NOT and result.held == 0
     assert all(c.tied for c in result.comparisons)
     assert "6 are ties" in result.summary() and "Context:" in result.summary()
+
+
+def test_one_seed_gives_no_noise_estimate_and_no_verdict():
+    # ss below sr breaks C15 on every scenario; with three seeds that is "not reproduced", with one
+    # there is no noise to weigh the differences against.
+    one = make_table(altered(ss_beats_sr), seeds=(0,))
+    assert evaluate(CLAIM["C15"], make_table(altered(ss_beats_sr))).verdict is Verdict.NOT
+    result = evaluate(CLAIM["C15"], one)
+    assert result.verdict is Verdict.ONE_SEED
+    assert all(c.within_noise is None for c in result.comparisons)
+    assert result.held == 0
+    summary = result.summary()
+    assert "one seed: no noise estimate" in summary and "within the seeds' noise" not in summary
+    assert all("(one seed: no noise estimate)" in c.text() for c in result.comparisons)
+    # Every claim the suite can test gets no verdict on one seed, whatever its comparisons say.
+    for claim in CLAIMS:
+        assert evaluate(claim, make_table(seeds=(0,))).verdict is Verdict.ONE_SEED, claim.ident
+
+
+def test_one_seed_leaves_untested_claims_untested():
+    table = make_table(scenarios=("line-3", "square-10", "circle-10"), seeds=(0,))
+    results = {c.ident: evaluate(c, table) for c in CLAIMS}
+    assert results["C1"].verdict is Verdict.UNTESTED
+    assert results["C16"].verdict is Verdict.ONE_SEED
+    # 3 scenarios × (sr, ss below nn) × (Σσ, Σmax): 12 comparisons, all holding in the paper world.
+    assert "12 of 12 comparisons hold on the one seed" in results["C16"].summary()

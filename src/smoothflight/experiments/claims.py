@@ -6,11 +6,14 @@ quantities of one unit) for two (scenario, configuration) cases. The verdict:
 - reproduced: every comparison holds (or, for a claim about "most cases", more than half do);
 - partly reproduced: more than half hold (for "most cases" claims: at least a quarter);
 - not reproduced: fewer;
-- not tested: the table lacks a scenario or configuration the claim needs.
+- not tested: the table lacks a scenario or configuration the claim needs;
+- no verdict (one seed): the table has one seed, so no difference can be set against the wind's
+  noise; the comparisons are reported as measured, and none is a verdict.
 
 Each failed comparison says whether its difference is within the wind's noise: the mean of the
 per-seed differences (the seeds are common to all configurations, so the comparison is paired) is
-smaller than twice its standard error.
+smaller than twice its standard error. With one seed there is no standard error: "one seed: no
+noise estimate".
 """
 
 from __future__ import annotations
@@ -48,6 +51,10 @@ class Verdict(StrEnum):
     PARTLY = "partly reproduced"
     NOT = "not reproduced"
     UNTESTED = "not tested"
+    ONE_SEED = "no verdict (one seed)"
+
+
+ONE_SEED_NOTE = "one seed: no noise estimate"
 
 
 @dataclass(frozen=True)
@@ -94,7 +101,8 @@ class Comparison:
     upper: tuple[str, str]
     lower_mean: float
     upper_mean: float
-    within_noise: bool
+    within_noise: bool | None
+    """The difference is within the seeds' noise; None with one seed (no noise estimate)."""
 
     @property
     def tied(self) -> bool:
@@ -113,6 +121,8 @@ class Comparison:
 
         sign = "<" if self.holds else ("=" if self.tied else "≮")
         noise = " (within the seeds' noise)" if self.within_noise else ""
+        if self.within_noise is None and not self.holds:
+            noise = f" ({ONE_SEED_NOTE})"
         if self.tied:
             noise = " (equal to 1e-9: the same flight up to rounding)"
         mark = "✓" if self.holds else "✗"
@@ -128,7 +138,7 @@ def compare(
     a = table.total(*lower, measure.quantities)
     b = table.total(*upper, measure.quantities)
     difference = a - b
-    noise = False
+    noise: bool | None = None
     if difference.size > 1:
         standard_error = float(np.std(difference, ddof=1)) / math.sqrt(difference.size)
         noise = abs(float(np.mean(difference))) < NOISE_STANDARD_ERRORS * standard_error
@@ -150,10 +160,13 @@ class ClaimResult:
         if self.verdict is Verdict.UNTESTED:
             return self.note
         failed = [c for c in self.comparisons if not c.holds]
-        noisy = sum(c.within_noise and not c.tied for c in failed)
+        noisy = sum(bool(c.within_noise) and not c.tied for c in failed)
         tied = sum(c.tied for c in failed)
         text = f"{self.held} of {len(self.comparisons)} comparisons hold"
-        if failed:
+        if self.verdict is Verdict.ONE_SEED:
+            text += f" on the one seed ({ONE_SEED_NOTE}, so no verdict)"
+            text += f"; {tied} of those that fail are ties (equal flights)" if tied else ""
+        elif failed:
             text += f"; of the {len(failed)} that fail, {noisy} are within the seeds' noise"
             text += f" and {tied} are ties (equal flights)" if tied else ""
         text += f". {self.note}" if self.note else "."
@@ -190,7 +203,7 @@ def verdict_of(comparisons: Sequence[Comparison], most: bool) -> Verdict:
 
 def evaluate(claim: Claim, table: MetricTable) -> ClaimResult:
     """Test ``claim`` on ``table``; needs every configuration and at least one scenario it names
-    (a claim over a family needs the whole family)."""
+    (a claim over a family needs the whole family), and two seeds or more for a verdict."""
     present = tuple(s for s in claim.scenarios if all(table.has(s, c, "E_x") for c in claim.configs))
     family = claim.scenarios not in (SCENARIO_NAMES, CURVED)
     if not present or (family and len(present) < len(claim.scenarios)):
@@ -202,10 +215,12 @@ def evaluate(claim: Claim, table: MetricTable) -> ClaimResult:
             f"needs {', '.join(missing)} with {', '.join(claim.configs)}, not in this suite",
         )
     comparisons = claim.comparisons(table, present)
+    verdict, note = verdict_of(comparisons, claim.most), ""
     if claim.judge is not None:
         verdict, note = claim.judge(table, present, comparisons)
-        return ClaimResult(claim, verdict, tuple(comparisons), note)
-    return ClaimResult(claim, verdict_of(comparisons, claim.most), tuple(comparisons))
+    if len(table.seeds) < 2:
+        verdict = Verdict.ONE_SEED
+    return ClaimResult(claim, verdict, tuple(comparisons), note)
 
 
 def _increasing(table, scenarios, configs, measures) -> list[Comparison]:

@@ -89,7 +89,8 @@ def claim_blocks(results: Sequence[ClaimResult]) -> list[Block]:
             'its standard error. Reproduced: all comparisons hold (claims about "most cases": more '
             "than half); partly: more than half (a quarter); not reproduced: fewer. A claim not "
             "reproduced is a finding about this simulation: the failing comparisons say where it "
-            "differs from the paper."
+            "differs from the paper. With one seed there is no noise estimate: the comparisons are "
+            "shown as measured, and no claim gets a verdict."
         ),
         Table(
             ("claim", "where", "statement", "verdict", "evidence"),
