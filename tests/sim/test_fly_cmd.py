@@ -12,6 +12,7 @@ from smoothflight.fsm import FsmConfig
 from smoothflight.sim.log import read_log
 from smoothflight.sim.loop import SimSettings, fly
 from smoothflight.sim.metrics import flight_metrics
+from smoothflight.sim.touchdown import touchdown_speeds_mps
 from tests.sim.flights import EXAMPLES, plan_of
 
 HOVER = str(EXAMPLES / "hover.yaml")
@@ -39,8 +40,31 @@ def test_json_has_the_issue_keys_and_the_log_recomputes_them(tmp_path, capsys):
 def test_the_text_summary_names_states_and_errors(capsys):
     assert main(["fly", HOVER, "--wind", "0"]) == 0
     out = capsys.readouterr().out
+    assert out.startswith("hover: completed: End reached at t = ")
     assert "Off -> Ground -> Runup -> Takeoff -> Hover -> WP_land -> Descent -> End" in out
-    assert "position error" in out and "completed" in out
+    assert "wind 0 m/s turning, seed 0; flown on the true state (no estimator); faults: none" in out
+    assert "position error" in out and "touchdown (soft): " in out
+
+
+def test_a_safe_landing_leads_with_why_and_names_the_fault_and_the_touchdown(tmp_path, capsys):
+    log_path = tmp_path / "f.npz"
+    code = main(["fly", HOVER, "--stuck-actuator", "channel=lat,t=25", "--json", "--log", str(log_path)])
+    result = json.loads(capsys.readouterr().out)
+    assert code == 1
+    log = read_log(log_path)
+    landing = log.meta["safe_landing"]
+    assert landing["reason"].startswith("servo d_lat ")
+    assert result["outcome"] == "safe landing"
+    assert result["why"].startswith(f"{landing['reason']} at t = {landing['t_s']:.2f} s; End reached")
+    stuck = "δ_lat servo stuck where it was from 25 s"
+    assert result["faults"] == [{"kind": "stuck", "start_s": 25.0, "text": stuck}]
+    assert result["estimator"] == "none"
+    sink, across = touchdown_speeds_mps(log)
+    assert result["touchdown"] == {"sink_mps": sink, "ground_speed_mps": across, "hard": False}
+    lines = summary_text(result).splitlines()
+    assert lines[0] == f"hover: safe landing: {result['why']}"
+    assert f"faults: {stuck}" in lines[1]
+    assert lines[2].startswith(f"touchdown (soft): {sink:.2f} m/s down (limit 1), {across:.2f} m/s across")
 
 
 @pytest.mark.parametrize(

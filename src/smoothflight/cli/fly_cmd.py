@@ -32,6 +32,7 @@ from smoothflight.formats.geojson import write_geojson
 from smoothflight.fsm import FsmConfig
 from smoothflight.sensors import load_sensor_params
 from smoothflight.sim.configurations import CONFIGURATIONS, configuration
+from smoothflight.sim.describe import estimator_text, fault_notes, outcome, touchdown_text, wind_text
 from smoothflight.sim.estimator import EstimatorKind, EstimatorSettings
 from smoothflight.sim.log import write_log
 from smoothflight.sim.loop import Flight, SimSettings, fly
@@ -203,19 +204,32 @@ def _number(value: float) -> float | None:
 
 
 def summary(flight: Flight) -> dict:
-    """What ``--json`` prints: states, duration_s, completed, E, effort and the run's settings."""
+    """What ``--json`` prints: the outcome and why, states, duration_s, completed, E, effort, the
+    touchdown and the run's settings (wind, estimator, faults)."""
     metrics = flight_metrics(flight.log)
     meta = flight.log.meta
+    ended = outcome(meta)
+    touchdown = meta.get("touchdown")
     result = {
         "mission": meta["mission"],
+        "outcome": ended.kind,
+        "why": ended.why,
         "configuration": meta["configuration"],
         "seed": meta["seed"],
+        "wind_model": meta["wind_model"],
         "wind_mps": meta["wind_mps"],
+        "estimator": meta.get("estimator", "none"),
+        "faults": [{"kind": n.kind, "start_s": n.start_s, "text": n.text} for n in fault_notes(meta)],
         "states": list(flight.states),
         "duration_s": flight.duration_s,
         "completed": flight.completed,
         "end_reason": flight.end.value,
         "end_detail": flight.detail,
+        "touchdown": None if touchdown is None else {
+            "sink_mps": touchdown["sink_mps"],
+            "ground_speed_mps": touchdown["ground_speed_mps"],
+            "hard": bool(flight.hard_touchdown),
+        },
         "samples": metrics.samples,
         "E": {key: _number(metrics.E[key]) for key in ERROR_KEYS},
         "position_error_m": _number(metrics.position_error_m),
@@ -228,7 +242,6 @@ def summary(flight: Flight) -> dict:
         result["safe_landing"] = flight.log.meta["safe_landing"]
     estimated = estimate_metrics(flight.log)
     if estimated is not None:
-        result["estimator"] = meta["estimator"]
         result["sensor_seed"] = meta["sensor_seed"]
         result["E_hat"] = {key: _number(estimated.E_hat[key]) for key in ERROR_KEYS}
         result["position_error_hat_m"] = _number(estimated.position_error_hat_m)
@@ -256,11 +269,8 @@ def _figure(value: float | None, scale: float = 1.0, digits: int = 3) -> str:
 
 
 def summary_text(result: dict) -> str:
-    """The human summary of :func:`summary`'s figures (angles in degrees)."""
-    verdict = "completed" if result["completed"] else f"NOT completed: {result['end_detail']}"
-    if "safe_landing" in result:
-        landing = result["safe_landing"]
-        verdict += f" after a safe landing commanded at t = {landing['t_s']:.2f} s ({landing['reason']})"
+    """The human summary of :func:`summary`'s figures (angles in degrees), led by the outcome and
+    why: a safe landing's trip reason comes before any mean error, which may be small."""
     errors = "  ".join(
         f"{key} {_figure(value, math.degrees(1.0) if key in ANGLE_KEYS else 1.0)}"
         for key, value in result["E"].items()
@@ -269,10 +279,11 @@ def summary_text(result: dict) -> str:
         f"{key} σ {_figure(v['std'])} max {_figure(v['max'])}" for key, v in result["effort"].items()
     )
     lines = [
-        f"{result['mission']}: configuration {result['configuration']}, wind {result['wind_mps']:g} m/s "
-        f"turning, seed {result['seed']}",
+        f"{result['mission']}: {result['outcome']}: {result['why']}",
+        f"configuration {result['configuration']}, {wind_text(result)}; {estimator_text(result)}; faults: "
+        + ("; ".join(fault["text"] for fault in result["faults"]) or "none"),
+        f"{touchdown_text(result)}; {result['duration_s']:.2f} s flown",
         "states: " + " -> ".join(result["states"]),
-        f"{verdict}; {result['duration_s']:.2f} s",
         f"E over {result['samples']} samples (m, deg, m/s): {errors}",
         f"position error √(E_x² + E_y² + E_z²): {_figure(result['position_error_m'])} m",
         f"effort: {effort}",
