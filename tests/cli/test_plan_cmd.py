@@ -5,9 +5,11 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from smoothflight.cli.main import main
+from smoothflight.cli.plan_plot import plan_figure
 from smoothflight.formats import load_mission
 from smoothflight.trajectory.build import build_plan
 from smoothflight.trajectory.plan import PlanOptions, PositionMode, SpeedMode
@@ -56,10 +58,39 @@ def test_json_output_has_the_issue_keys(capsys):
 
 def test_plot_writes_a_png(capsys, tmp_path):
     target = tmp_path / "figures" / "square.png"
+    target.parent.mkdir()
     code, _, err = _run(capsys, SQUARE, "--plot", str(target))
     assert code == 0 and err == ""
     assert target.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert [p.name for p in target.parent.iterdir()] == ["square.png"]
+
+
+CLIMB = """name: climb
+waypoints:
+  - {x: 0, y: 0, alt: 0, v: 0}
+  - {x: 0, y: 0, alt: 10, v: 0, hover: 3}
+  - {x: 40, y: 0, alt: 10, v: 3}
+  - {x: 80, y: 20, alt: 25, v: 3}
+  - {x: 120, y: 20, alt: 25, v: 0, hover: 2}
+  - {x: 120, y: 20, alt: 0, v: 0}
+"""
+
+
+def test_the_plot_shows_the_altitude_along_the_path(tmp_path):
+    path = tmp_path / "climb.yaml"
+    path.write_text(CLIMB)
+    mission = load_mission(path)
+    plan = build_plan(mission, PlanOptions(position=PositionMode.LINEAR, speed=SpeedMode.RAMP))
+    panels = {axes.get_ylabel(): axes for axes in plan_figure(plan).axes}
+    path_line, knots = panels["altitude (m)"].lines
+    # Straight legs: the altitude along s is the waypoints' altitudes interpolated at their distances.
+    waypoints = np.array([w.position for w in mission.waypoints])
+    distances = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(waypoints, axis=0), axis=1))])
+    assert knots.get_xdata() == pytest.approx(distances)
+    assert knots.get_ydata() == pytest.approx([0.0, 10.0, 10.0, 25.0, 25.0, 0.0])
+    s, altitude = path_line.get_xdata(), path_line.get_ydata()
+    assert altitude == pytest.approx(np.interp(s, distances, -waypoints[:, 2]), abs=1e-9)
+    assert s[0] == 0.0 and s[-1] == pytest.approx(distances[-1])
 
 
 @pytest.mark.parametrize(

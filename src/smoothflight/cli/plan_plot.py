@@ -1,5 +1,5 @@
-"""``smoothflight plan --plot``: the path from above and the speed schedule against distance
-(as the paper's Fig. 12–13 and Fig. 16), written atomically."""
+"""``smoothflight plan --plot``: the path from above, and against distance the speed schedule (as
+the paper's Fig. 12–13 and Fig. 16) and the altitude (so a climb shows), written atomically."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ from smoothflight.trajectory.render import plan_arrays, sample_plan, scheduled_s
 PLOT_FORMATS = ("png", "svg", "pdf")
 SCHEDULE_SAMPLES_PER_SEGMENT = 200
 PATH_SPACING_M = 0.25
-FIGURE_SIZE_IN = (12.0, 5.5)
+FIGURE_SIZE_IN = (12.0, 7.0)
 FIGURE_DPI = 120
 MAX_LABELLED_WAYPOINTS = 40
 
@@ -72,11 +72,40 @@ def _schedule(axes, plan: Plan) -> None:
     speeds = [w.v for w in plan.mission.waypoints]
     size = 4 if len(speeds) <= MAX_LABELLED_WAYPOINTS else 1.5
     axes.plot(knots, speeds, "o", color="tab:orange", markersize=size, label="waypoint speed v_i")
-    axes.set_xlabel("distance along the plan s (m), takeoff and landing included")
     axes.set_ylabel("scheduled speed p_v (m/s)")
     axes.grid(True, linewidth=0.3)
     axes.legend(fontsize=7, loc="best")
     axes.set_title(f"speed schedule ({plan.options.speed.value})", fontsize=9)
+
+
+def _altitude(axes, plan: Plan) -> None:
+    samples = sample_plan(plan, spacing_m=PATH_SPACING_M)
+    altitude = -samples.position_ned_m[:, 2]
+    axes.plot(samples.distance_m, altitude, color="tab:green", linewidth=1.4, label="path")
+    arrays = plan_arrays(plan)
+    knots = np.concatenate([arrays.starts, [arrays.lengths.sum()]])
+    altitudes = [-w.position[2] for w in plan.mission.waypoints]
+    size = 4 if len(altitudes) <= MAX_LABELLED_WAYPOINTS else 1.5
+    axes.plot(knots, altitudes, "o", color="tab:orange", markersize=size, label="waypoint altitude")
+    axes.set_xlabel("distance along the plan s (m), takeoff and landing included")
+    axes.set_ylabel("altitude (m)")
+    axes.grid(True, linewidth=0.3)
+    axes.legend(fontsize=7, loc="best")
+    axes.set_title("altitude along the path", fontsize=9)
+
+
+def plan_figure(plan: Plan) -> Figure:
+    """The plan's figure: the top view left; the speed schedule and the altitude against s right."""
+    figure = Figure(figsize=FIGURE_SIZE_IN, dpi=FIGURE_DPI, layout="constrained")
+    grid = figure.add_gridspec(2, 2, width_ratios=(1.0, 1.4))
+    _top_view(figure.add_subplot(grid[:, 0]), plan)
+    speed = figure.add_subplot(grid[0, 1])
+    altitude = figure.add_subplot(grid[1, 1], sharex=speed)
+    _schedule(speed, plan)
+    speed.tick_params(labelbottom=False)
+    _altitude(altitude, plan)
+    figure.suptitle(_title(plan), fontsize=10)
+    return figure
 
 
 def plot_format(path: str | Path) -> str:
@@ -90,9 +119,5 @@ def plot_format(path: str | Path) -> str:
 def save_plan_plot(plan: Plan, path: str | Path) -> None:
     """Draw the plan's figure and write it atomically to ``path``."""
     fmt = plot_format(path)
-    figure = Figure(figsize=FIGURE_SIZE_IN, dpi=FIGURE_DPI, layout="constrained")
-    top, speed = figure.subplots(1, 2, width_ratios=(1.0, 1.4))
-    _top_view(top, plan)
-    _schedule(speed, plan)
-    figure.suptitle(_title(plan), fontsize=10)
+    figure = plan_figure(plan)
     atomic_save(path, lambda handle: figure.savefig(handle, format=fmt))
