@@ -35,3 +35,14 @@ class OutputError(SmoothflightError):
         self.path = path
         self.reason = reason
         super().__init__(f"{path}: {reason}")
+
+
+class UnknownNameError(SmoothflightError):
+    """A name (an example mission, a configuration, a suite) that is not one of the known ones; the
+    message names the kind of thing and lists the known names. The command line prefixes the option."""
+
+    def __init__(self, kind: str, name: str, known: tuple[str, ...] | list[str]) -> None:
+        self.kind = kind
+        self.name = name
+        self.known = tuple(known)
+        super().__init__(f"unknown {kind} {name!r} (choose one of {', '.join(self.known)})")

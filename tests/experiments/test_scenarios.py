@@ -6,11 +6,13 @@ from pathlib import Path
 
 import pytest
 
-from smoothflight.errors import MissionError, UsageError
+import smoothflight
+from smoothflight.errors import MissionError, UnknownNameError
 from smoothflight.experiments.scenarios import (
     CONFIG_NAMES,
     SCENARIO_NAMES,
     SUITES,
+    ScenarioError,
     default_examples_dir,
     load_suite,
     run_keys,
@@ -38,8 +40,9 @@ def test_catalogue_is_the_papers_trajectories():
     assert max(w.v for w in scenarios["complex"].mission.waypoints) == 4
 
 
-def test_default_examples_dir_is_the_source_tree():
-    assert default_examples_dir() == EXAMPLES
+def test_default_examples_dir_is_the_packaged_one_the_checkout_links_to():
+    assert default_examples_dir() == Path(smoothflight.__file__).parent / "examples"
+    assert default_examples_dir() == EXAMPLES.resolve()
 
 
 def test_paper_suite_order_and_size():
@@ -65,9 +68,10 @@ def test_quick_suite_is_a_one_seed_subset():
 
 
 def test_refusals():
-    with pytest.raises(UsageError, match="--seeds: must be at least 1"):
+    # Library refusals name the setting, not a command-line flag.
+    with pytest.raises(ScenarioError, match=r"^seeds: must be at least 1"):
         run_keys(SUITES["quick"], 0)
-    with pytest.raises(UsageError, match="--suite: unknown suite 'full'"):
+    with pytest.raises(UnknownNameError, match=r"^unknown suite 'full' \(choose one of paper, quick\)"):
         suite_by_name("full")
 
 

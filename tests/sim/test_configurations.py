@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from smoothflight.errors import UsageError
+from smoothflight.errors import UnknownNameError
 from smoothflight.sim.configurations import CONFIGURATIONS, configuration
 from smoothflight.sim.loop import configuration_name
 from smoothflight.trajectory.plan import EndTangents, PositionMode, SpeedMode
@@ -42,5 +42,6 @@ def test_non_smooth_trajectories_are_straight_between_the_waypoints():
 
 
 def test_an_unknown_configuration_lists_the_names():
-    with pytest.raises(UsageError, match="choose one of nn, nr, sn, sr, ss"):
+    expected = r"^unknown configuration 'xx' \(choose one of nn, nr, sn, sr, ss\)"
+    with pytest.raises(UnknownNameError, match=expected):
         configuration("xx")

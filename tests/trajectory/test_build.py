@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from smoothflight.errors import MissionError
+from smoothflight.errors import MissionError, SmoothflightError
 from smoothflight.mission import V_EPSILON, Settings
 from smoothflight.trajectory.build import build_plan
-from smoothflight.trajectory.plan import EndTangents, PlanOptions, PositionMode, SpeedMode
+from smoothflight.trajectory.plan import EndTangents, PlanOptions, PlanOptionsError, PositionMode, SpeedMode
 from smoothflight.trajectory.segment import SegmentKind, point
 from smoothflight.trajectory.serialise import plan_to_json
 from tests.trajectory.missions import EXAMPLE_NAMES, example, flight
@@ -94,10 +94,21 @@ def test_options_accept_values_and_refuse_a_bad_tension():
     assert options.position is PositionMode.LINEAR
     assert options.ends is EndTangents.REPEAT
     assert options.speed is SpeedMode.HERMITE
-    with pytest.raises(ValueError, match="alpha"):
+    with pytest.raises(PlanOptionsError, match="alpha"):
         PlanOptions(alpha=-0.1)
-    with pytest.raises(ValueError, match="alpha"):
+    with pytest.raises(PlanOptionsError, match="alpha"):
         PlanOptions(alpha=float("nan"))
+    with pytest.raises(PlanOptionsError, match="alpha"):
+        PlanOptions(alpha="0.5")
+
+
+def test_options_refuse_an_unknown_mode_with_the_project_error_listing_the_modes():
+    expected = r"position: unknown value 'spline' \(choose one of linear, cardinal\)"
+    with pytest.raises(PlanOptionsError, match=expected):
+        PlanOptions(position="spline")
+    with pytest.raises(PlanOptionsError, match="speed: unknown value 'fast'"):
+        PlanOptions(speed="fast")
+    assert issubclass(PlanOptionsError, SmoothflightError)
 
 
 def test_hover_speeds_enter_the_schedule_as_v_epsilon():

@@ -12,10 +12,10 @@ from __future__ import annotations
 import math
 import statistics
 import time
-from pathlib import Path
 
 from smoothflight.control.autopilot import AutopilotState, autopilot_step
 from smoothflight.control.gains import load_config
+from smoothflight.example_missions import example
 from smoothflight.formats import load_mission
 from smoothflight.fsm import VehicleReport, initial_state, step
 from smoothflight.plant import params as prm
@@ -25,7 +25,7 @@ from smoothflight.sim.loop import SimSettings, fly
 from smoothflight.sim.metrics import REFERENCE_OFFSET_KEY, ned_velocity
 from smoothflight.trajectory.build import build_plan
 
-MISSION = Path(__file__).resolve().parents[3] / "examples" / "complex.yaml"
+MISSION = example("complex")
 WARMUP_TICKS = 500
 
 

@@ -14,14 +14,14 @@
 from __future__ import annotations
 
 import time
-from pathlib import Path
 
+from smoothflight.example_missions import example
 from smoothflight.formats import load_mission
 from smoothflight.sim.configurations import configuration
 from smoothflight.sim.loop import SimSettings, fly
 from smoothflight.trajectory.build import build_plan
 
-MISSION = Path(__file__).resolve().parents[3] / "examples" / "complex.yaml"
+MISSION = example("complex")
 RUNS = 3
 
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from smoothflight.cli.vehicle_args import add_vehicle_arguments, vehicle_from_args
 from smoothflight.errors import UsageError
 from smoothflight.trajectory.plan import EndTangents
 
@@ -33,7 +34,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--dask", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS (tcp://host:port)"
     )
     parser.add_argument(
-        "--examples", metavar="DIR", help="folder of the scenario missions (default: examples/)"
+        "--examples", metavar="DIR",
+        help="folder of the scenario missions, <scenario>.yaml each (default: the packaged examples)",
     )
     parser.add_argument(
         "--ends",
@@ -48,7 +50,19 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="what the FSM and autopilot fly on: none, the true state (§7, default), or ekf, the "
         "Kalman-filter estimate from simulated sensors (give it its own --out: the cache is per run)",
     )
+    add_vehicle_arguments(parser, " (give it its own --out: the cache is per run)")
     parser.set_defaults(func=run)
+
+
+def require_dask() -> None:
+    """``--dask`` needs the ``dask`` extra: ``distributed`` importable, or a one-line UsageError."""
+    try:
+        import distributed  # noqa: F401
+    except ImportError:
+        raise UsageError(
+            "--dask: needs dask.distributed, which is not installed; install the extra: "
+            "pip install 'smoothflight[dask]'"
+        ) from None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -60,7 +74,12 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("--workers: not used with --dask (the cluster decides its workers)")
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers: must be at least 1, got {args.workers}")
+    if args.seeds is not None and args.seeds < 1:
+        raise UsageError(f"--seeds: must be at least 1, got {args.seeds}")
+    if args.dask:
+        require_dask()
     suite = suite_by_name(args.suite)
+    vehicle = vehicle_from_args(args)
     backend = DaskCluster(args.dask) if args.dask else LocalPool(args.workers or default_workers())
     examples = Path(args.examples) if args.examples else default_examples_dir()
     options = CampaignOptions(
@@ -71,6 +90,7 @@ def run(args: argparse.Namespace) -> int:
         examples,
         EndTangents(args.ends),
         args.estimator,
+        vehicle,
     )
     outcome = run_campaign(options)
     counts: dict[str, int] = {}

@@ -27,7 +27,8 @@ from smoothflight.cli.smoothing_args import (
     render_mode_from_args,
 )
 from smoothflight.cli.values import bounded_float
-from smoothflight.errors import MissionError, UsageError
+from smoothflight.cli.vehicle_args import add_vehicle_arguments, vehicle_from_args
+from smoothflight.errors import MissionError, UnknownNameError, UsageError
 from smoothflight.formats.geojson import write_geojson
 from smoothflight.fsm import FsmConfig
 from smoothflight.sensors import load_sensor_params
@@ -77,6 +78,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--sensors", metavar="FILE.yaml", help="sensor parameters for --estimator ekf (default: packaged)"
     )
+    add_vehicle_arguments(parser)
     add_fault_arguments(parser)
     parser.add_argument("--log", metavar="FILE", help="write the flight log (.csv, or compressed .npz)")
     parser.add_argument(
@@ -103,7 +105,10 @@ def plan_options(args: argparse.Namespace) -> PlanOptions:
         return options_from_args(args)
     if args.position is not None or args.speed is not None:
         raise UsageError("--config: sets the position and speed modes; give it without --position, --speed")
-    chosen = configuration(args.config)
+    try:
+        chosen = configuration(args.config)
+    except UnknownNameError as error:
+        raise UsageError(f"--config: {error}") from None
     args.position = "linear" if chosen.position.value == "linear" else "catmull-rom"
     args.speed = chosen.speed.value
     return options_from_args(args)
@@ -173,11 +178,12 @@ def run(args: argparse.Namespace) -> int:
         estimator=parse_estimator(args),
         faults=faults_from_args(args),
     )
+    vehicle = vehicle_from_args(args)
     mission = load_for_flight(args)
     if args.geojson and mission.home is None:
         raise MissionError(mission.source, "GeoJSON needs a geodetic home: the mission has none", "home")
     plan = build_plan(mission, options)
-    flight = fly(plan, settings, realtime=args.realtime)
+    flight = fly(plan, settings, vehicle.autopilot, vehicle.params, realtime=args.realtime)
     if args.geojson:
         flown = np.column_stack([flight.log["x"], flight.log["y"], flight.log["z"]])
         write_geojson(args.geojson, mission, sample_plan(plan).position_ned_m, flown)

@@ -17,6 +17,10 @@ COMMANDS = {
     "campaign": "reproduce §7: scenarios × configurations × wind seeds",
     "convert": "convert a mission between YAML, JSON, CSV, .plan and WPL",
     "bench": "measure planning, FSM, plant and closed-loop speed",
+    "check": "fly every example mission under every configuration and check each flight",
+    "faults": "fly the fault table: every fault class and intensity on short missions",
+    "design": "design the autopilot gains for a vehicle parameter file",
+    "examples": "list the example missions, or copy them out to edit",
 }
 """Sub-commands in the order ``--help`` shows them; each is ``smoothflight.cli.<name>_cmd``."""
 

@@ -15,6 +15,7 @@ from smoothflight.cli.smoothing_args import (
     render_mode_from_args,
 )
 from smoothflight.cli.values import bounded_float
+from smoothflight.cli.vehicle_args import add_vehicle_arguments, vehicle_from_args
 from smoothflight.fsm import FsmConfig, Mode
 from smoothflight.fsm.render import COLUMNS, Rendering, flight_time_s, render_plan, visits
 from smoothflight.trajectory.build import build_plan
@@ -48,6 +49,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--ts", default="0.02", metavar="SECONDS", help="sample time T_s; default 0.02")
     parser.add_argument("--csv", metavar="FILE", help="write one row per tick: " + ", ".join(COLUMNS))
     parser.add_argument("--plot", metavar="FILE.png", help="plot the references against time and the path")
+    add_vehicle_arguments(parser, "; render runs no plant or autopilot: it checks the file, uses neither")
     parser.set_defaults(func=run)
 
 
@@ -59,6 +61,7 @@ def parse_ts(text: str) -> float:
 def run(args: argparse.Namespace) -> int:
     options = options_from_args(args)
     config = FsmConfig(ts_s=parse_ts(args.ts), render=render_mode_from_args(args))
+    vehicle = vehicle_from_args(args)
     mission = load_for_flight(args)
     rendering = render_plan(build_plan(mission, options), config)
     if args.csv:
@@ -66,6 +69,8 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         atomic_save(args.plot, lambda handle: write_plot(rendering, handle))
     print(summary(rendering))
+    if not vehicle.packaged:
+        print("--params/--gains: read and valid; the render runs no plant or autopilot, so it uses neither")
     return 0
 
 

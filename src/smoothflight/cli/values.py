@@ -18,3 +18,14 @@ def bounded_float(text: str, label: str, low: float, high: float = math.inf, uni
         bound = f"finite and >= {low:g}" if high == math.inf else f"within [{low:g}, {high:g}]"
         raise UsageError(f"{label} must be {bound}{suffix}, got {text}")
     return value
+
+
+def positive_int(text: str, label: str) -> int:
+    """An integer >= 1 given for ``label`` (an option), or a UsageError naming it."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise UsageError(f"{label}: must be an integer >= 1, got {text!r}") from None
+    if value < 1:
+        raise UsageError(f"{label}: must be an integer >= 1, got {value}")
+    return value

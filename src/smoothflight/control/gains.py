@@ -3,7 +3,7 @@
 
 ``gains.yaml`` holds the gain sets (one PidGains per loop), which set each flight mode uses, the
 transition time, the output limits and anti-windup constants, the hover trim and the design
-inputs it was generated from (``python -m smoothflight.control.design`` rewrites it).
+inputs it was generated from (``smoothflight design`` regenerates it).
 ``rotor_speed.yaml`` holds the climb loop flown on rotor speed when the collective is stuck (its
 gains, Ω_c range and feed-forward, with their derivation), outside the generated file;
 ``spin.yaml`` the spin flown when a cyclic is stuck (its rates and gains; the rate loops'

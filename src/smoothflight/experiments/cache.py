@@ -41,7 +41,8 @@ def code_fingerprint(package_dir: Path = PACKAGE_DIR) -> str:
 
 
 def run_fingerprint(spec: RunSpec, code: str) -> str:
-    """What a cached record must have been computed from to be reused for ``spec``."""
+    """What a cached record must have been computed from to be reused for ``spec`` (a vehicle of
+    the user's own adds its files' digest; the packaged one is part of ``code``)."""
     inputs = {
         "mission_sha256": spec.scenario.text_sha256,
         "scenario": spec.scenario.name,
@@ -52,6 +53,8 @@ def run_fingerprint(spec: RunSpec, code: str) -> str:
         "estimator": spec.estimator,
         "code": code,
     }
+    if not spec.vehicle.packaged:
+        inputs["vehicle_sha256"] = spec.vehicle.files_sha256
     return hashlib.sha256(json.dumps(inputs, sort_keys=True).encode()).hexdigest()
 
 

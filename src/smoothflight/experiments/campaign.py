@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TextIO
 
@@ -28,6 +28,7 @@ from smoothflight.experiments.runner import (
 )
 from smoothflight.experiments.scenarios import RunKey, Suite, load_suite, run_keys
 from smoothflight.experiments.table import MetricTable, table_from_records, write_metrics_csv
+from smoothflight.sim.vehicle import Vehicle
 from smoothflight.trajectory.plan import EndTangents
 
 TRACE_SEED = 0
@@ -44,6 +45,8 @@ class CampaignOptions:
     ends: EndTangents = PAPER_ENDS
     estimator: str = "none"
     """What every run flies on: "none" (the true state, §7) or "ekf" (the estimate, issue 9)."""
+    vehicle: Vehicle = field(default_factory=Vehicle)
+    """The plant's parameters and autopilot every run flies (default: the packaged X-Cell)."""
 
 
 @dataclass(frozen=True)
@@ -74,7 +77,8 @@ def run_campaign(
     out = Path(options.out_dir)
     cache = RunCache(out / "cache")
     records, cached = run_all(
-        keys, scenarios, run_fn, cache, options.backend, stream, options.ends, TRACE_SEED, options.estimator
+        keys, scenarios, run_fn, cache, options.backend, stream, options.ends, TRACE_SEED, options.estimator,
+        options.vehicle,
     )
     write_metrics_csv(out / "metrics.csv", keys, records)
     table = table_from_records(keys, records)

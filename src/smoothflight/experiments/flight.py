@@ -10,7 +10,7 @@ runner caches what it returns.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -29,6 +29,7 @@ from smoothflight.sim.metrics import (
     flight_samples,
     ned_velocity,
 )
+from smoothflight.sim.vehicle import Vehicle
 from smoothflight.trajectory.build import build_plan
 from smoothflight.trajectory.plan import EndTangents
 
@@ -55,6 +56,8 @@ class RunSpec:
     ends: EndTangents = PAPER_ENDS
     with_trace: bool = False
     estimator: str = EstimatorKind.NONE.value
+    vehicle: Vehicle = field(default_factory=Vehicle)
+    """The plant's parameters and the autopilot flown (default: the packaged X-Cell)."""
 
     @property
     def key(self) -> RunKey:
@@ -97,7 +100,8 @@ def fly_spec(spec: RunSpec):
     """The simulator's Flight of ``spec`` (for the runner and for tests that keep the whole log)."""
     plan = build_plan(spec.scenario.mission, configuration(spec.config).options(spec.ends))
     estimator = EstimatorSettings(EstimatorKind(spec.estimator))
-    return fly(plan, SimSettings(wind_mps=PAPER_WIND_MPS, seed=spec.seed, estimator=estimator))
+    settings = SimSettings(wind_mps=PAPER_WIND_MPS, seed=spec.seed, estimator=estimator)
+    return fly(plan, settings, spec.vehicle.autopilot, spec.vehicle.params)
 
 
 def run_one(spec: RunSpec) -> RunRecord:

@@ -22,6 +22,7 @@ from smoothflight.experiments.flight import PAPER_ENDS, RunSpec
 from smoothflight.experiments.progress import Progress
 from smoothflight.experiments.record import RunRecord
 from smoothflight.experiments.scenarios import RunKey, Scenario
+from smoothflight.sim.vehicle import Vehicle
 from smoothflight.trajectory.build import build_plan
 from smoothflight.trajectory.plan import EndTangents
 
@@ -63,7 +64,13 @@ class DaskCluster:
     connect_timeout_s: float = 10.0
 
     def run(self, run_fn: RunFunction, jobs: list[RunSpec]) -> Iterator[RunRecord]:
-        from distributed import Client, as_completed
+        try:
+            from distributed import Client, as_completed
+        except ImportError:
+            raise CampaignError(
+                "a Dask cluster needs dask.distributed, which is not installed: "
+                "pip install 'smoothflight[dask]'"
+            ) from None
 
         try:
             client = Client(self.address, timeout=self.connect_timeout_s, set_as_default=False)
@@ -96,17 +103,21 @@ def run_all(
     ends: EndTangents = PAPER_ENDS,
     trace_seed: int = 0,
     estimator: str = "none",
+    vehicle: Vehicle | None = None,
 ) -> tuple[dict[RunKey, RunRecord], int]:
     """Every run of ``keys`` and how many came from the cache: a run is read back where its
     fingerprint matches, else flown on ``backend`` and cached. Runs with seed ``trace_seed``
-    keep a trace for the figures; every run flies on ``estimator`` (RunSpec). The longest missions
+    keep a trace for the figures; every run flies ``vehicle`` on ``estimator`` (RunSpec). The longest missions
     are sent first, so no long flight is left running alone at the end."""
     code = code_fingerprint()
     records: dict[RunKey, RunRecord] = {}
     todo: list[RunSpec] = []
     fingerprints: dict[RunKey, str] = {}
     for key in keys:
-        spec = RunSpec(scenarios[key.scenario], key.config, key.seed, ends, key.seed == trace_seed, estimator)
+        spec = RunSpec(
+            scenarios[key.scenario], key.config, key.seed, ends, key.seed == trace_seed, estimator,
+            vehicle or Vehicle(),
+        )
         fingerprint = run_fingerprint(spec, code)
         cached = cache.load(key, fingerprint)
         if cached is None:

@@ -11,7 +11,8 @@ import hashlib
 from dataclasses import dataclass
 from pathlib import Path
 
-from smoothflight.errors import UsageError
+from smoothflight.errors import SmoothflightError, UnknownNameError
+from smoothflight.example_missions import examples_dir
 from smoothflight.formats import load_mission, read_text
 from smoothflight.mission import Mission
 
@@ -27,7 +28,7 @@ SCENARIO_NAMES = (
     "circle-50",
     "complex",
 )
-"""Every scenario of §7, named after its example file ``examples/<name>.yaml``."""
+"""Every scenario of §7, named after its packaged example mission ``examples/<name>.yaml``."""
 
 CONFIG_NAMES = ("nn", "nr", "sn", "sr", "ss")
 """The five smoothing configurations of §7.1: position (n)on-smooth/(s)mooth, speed (n)on-smooth,
@@ -49,6 +50,10 @@ GROUP_TITLES = {
 }
 
 DEFAULT_SEEDS = 5
+
+
+class ScenarioError(SmoothflightError):
+    """A campaign's runs asked for with settings they cannot have."""
 
 
 @dataclass(frozen=True)
@@ -92,9 +97,8 @@ class RunKey:
 
 
 def default_examples_dir() -> Path:
-    """``examples/`` of the source tree this package was installed from, else of the working folder."""
-    tree = Path(__file__).resolve().parents[3] / "examples"
-    return tree if tree.is_dir() else Path.cwd() / "examples"
+    """The packaged example missions (``smoothflight examples``)."""
+    return examples_dir()
 
 
 def load_scenario(examples_dir: Path, name: str) -> Scenario:
@@ -110,15 +114,16 @@ def load_suite(suite: Suite, examples_dir: Path) -> dict[str, Scenario]:
 
 
 def suite_by_name(name: str) -> Suite:
+    """The suite called ``name``; UnknownNameError lists the suites."""
     try:
         return SUITES[name]
     except KeyError:
-        raise UsageError(f"--suite: unknown suite {name!r}; choose one of {', '.join(SUITES)}") from None
+        raise UnknownNameError("suite", name, tuple(SUITES)) from None
 
 
 def run_keys(suite: Suite, seeds: int) -> tuple[RunKey, ...]:
     """Every run of ``suite`` with seeds 0 … seeds − 1, ordered by the suite's scenarios, then
     configurations, then seed: the order of metrics.csv."""
     if seeds < 1:
-        raise UsageError(f"--seeds: must be at least 1, got {seeds}")
+        raise ScenarioError(f"seeds: must be at least 1, got {seeds}")
     return tuple(RunKey(s, c, seed) for s in suite.scenarios for c in suite.configs for seed in range(seeds))

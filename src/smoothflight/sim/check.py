@@ -11,14 +11,12 @@
 - never below the ground: the c.g. never lower than its rest height (the skids never under
   z = 0), and no ground contact while the FSM flies (Hover, WP_follow).
 
-``python -m smoothflight.sim.check`` flies every example mission under every configuration for
-several seeds on local processes and prints one line per flight and the totals.
+:func:`run_matrix` (``smoothflight check``) flies every example mission under every configuration
+for several seeds on local processes and prints one line per flight and the totals.
 """
 
 from __future__ import annotations
 
-import argparse
-import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -94,28 +92,21 @@ def _fly_one(job: tuple[str, str, int]) -> tuple[str, str, int, list[str], float
     return path, name, seed, problems, flight.duration_s, flight_metrics(flight.log).position_error_m
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m smoothflight.sim.check", description="the flight matrix")
-    parser.add_argument("missions", nargs="*", help="mission files (default: examples/*.yaml)")
-    parser.add_argument("--seeds", type=int, default=5, help="seeds 0 … N−1 per mission and configuration")
-    parser.add_argument("--workers", type=int, default=2)
-    args = parser.parse_args(argv)
-    missions = args.missions or sorted(str(p) for p in Path("examples").glob("*.yaml"))
-    jobs = [(m, c, s) for m in missions for c in CONFIGURATIONS for s in range(args.seeds)]
+def run_matrix(missions: list[str], seeds: int, workers: int) -> int:
+    """Fly every mission of ``missions`` under every configuration for seeds 0 … ``seeds`` − 1 on
+    ``workers`` local processes, printing one line per flight and the totals; 1 if any failed."""
+    jobs = [(m, c, s) for m in missions for c in CONFIGURATIONS for s in range(seeds)]
     start = time.perf_counter()
     failed = 0
     simulated = 0.0
-    with ProcessPoolExecutor(args.workers) as pool:
+    with ProcessPoolExecutor(workers) as pool:
         for path, name, seed, problems, duration, error in pool.map(_fly_one, jobs):
             simulated += duration
             failed += bool(problems)
             verdict = "ok" if not problems else "FAIL " + "; ".join(problems)
-            print(f"{Path(path).stem:12s} {name} seed {seed} {duration:7.1f} s  pos {error:.3f} m  {verdict}")
+            print(f"{Path(path).stem:12s} {name} seed {seed} {duration:7.1f} s  pos {error:.3f} m  {verdict}",
+                  flush=True)
     wall = time.perf_counter() - start
     print(f"{len(jobs)} flights, {failed} failed, {simulated:.0f} simulated s in {wall:.0f} s wall "
-          f"({args.workers} workers)")
+          f"({workers} workers)")
     return 1 if failed else 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

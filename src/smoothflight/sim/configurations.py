@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from smoothflight.errors import UsageError
+from smoothflight.errors import UnknownNameError
 from smoothflight.trajectory.plan import EndTangents, PlanOptions, PositionMode, SpeedMode
 
 CATMULL_ROM_ALPHA = 0.5
@@ -51,10 +51,8 @@ CONFIGURATIONS = {
 
 
 def configuration(name: str) -> Configuration:
-    """The configuration called ``name``; UsageError lists the valid names."""
+    """The configuration called ``name``; UnknownNameError lists the valid names."""
     try:
         return CONFIGURATIONS[name]
     except KeyError:
-        raise UsageError(
-            f"--config: unknown configuration {name!r} (choose one of {', '.join(CONFIGURATIONS)})"
-        ) from None
+        raise UnknownNameError("configuration", name, tuple(CONFIGURATIONS)) from None

@@ -12,18 +12,16 @@ Each run ends one of three ways (:func:`outcome`):
 
 Faults start at ``START_FRACTION`` of the plan's predicted time after the ground phase (the
 vehicle is in the air on every mission used); a gust comes from a direction drawn from the seed
-over the whole sphere. ``python -m smoothflight.sim.fault_table`` prints one line per run and the
+over the whole sphere. ``smoothflight faults`` prints one line per run and the
 table in Markdown (docs/faults.md).
 """
 
 from __future__ import annotations
 
-import argparse
 import functools
 import hashlib
 import json
 import math
-import sys
 import time
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
@@ -33,8 +31,8 @@ from pathlib import Path
 
 import numpy as np
 
-from smoothflight.atomic import atomic_write_text
 from smoothflight.control.gains import load_config
+from smoothflight.example_missions import example
 from smoothflight.formats import load_mission
 from smoothflight.plant.gusts import Gust, GustShape
 from smoothflight.sim.configurations import configuration
@@ -62,7 +60,8 @@ GROUND_PHASE_S = 4.0
 """Ground (2 s) and the rotor run-up (about 1.2 s), rounded up: the fault starts in the air."""
 DIRECTION_STREAM = 200
 """Spawn key, under the run's seed, of the gust direction."""
-MISSIONS = ("examples/hover.yaml", "examples/line-3.yaml", "examples/square-10.yaml")
+MISSIONS = ("hover", "line-3", "square-10")
+"""The packaged example missions (``smoothflight examples``) the table flies by default."""
 CONFIGURATION = "sr"
 
 
@@ -217,25 +216,21 @@ def markdown(results: list[dict], command: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m smoothflight.sim.fault_table", description="fault table")
-    parser.add_argument("missions", nargs="*", help=f"mission files (default: {' '.join(MISSIONS)})")
-    parser.add_argument("--seeds", type=int, default=2, help="seeds 0 … N−1 per mission and case")
-    parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--cases", help="comma-separated case numbers (default: all; see --list)")
-    parser.add_argument("--list", action="store_true", help="list the cases and exit")
-    parser.add_argument("--markdown", metavar="FILE", help="also write the table to FILE")
-    args = parser.parse_args(argv)
-    if args.list:
-        for index, case in enumerate(CASES):
-            print(f"{index:2d}  {case.fault}: {case.intensity}")
-        return 0
-    chosen = range(len(CASES)) if not args.cases else [int(c) for c in args.cases.split(",")]
-    missions = args.missions or list(MISSIONS)
-    jobs = [(m, c, s) for c in chosen for m in missions for s in range(args.seeds)]
+def default_missions() -> list[str]:
+    """The paths of the packaged example missions the table flies by default."""
+    return [str(example(name)) for name in MISSIONS]
+
+
+def run_table(
+    missions: list[str], cases: list[int], seeds: int, workers: int, command: str
+) -> tuple[str, bool]:
+    """Fly every (case, mission, seed) on ``workers`` local processes, printing one line per run;
+    returns the Markdown table (ending in ``command``, the line that regenerates it) and whether
+    any run was lost."""
+    jobs = [(m, c, s) for c in cases for m in missions for s in range(seeds)]
     start = time.perf_counter()
     results = []
-    with ProcessPoolExecutor(args.workers) as pool:
+    with ProcessPoolExecutor(workers) as pool:
         for result in pool.map(fly_case, jobs):
             results.append(result)
             case = CASES[result["case"]]
@@ -243,14 +238,5 @@ def main(argv: list[str] | None = None) -> int:
                   f"{result['duration_s']:.1f} s | {result['outcome']}: {result['reason']} | "
                   f"{result['digest'][:12]}", flush=True)
     wall = time.perf_counter() - start
-    command = "python -m smoothflight.sim.fault_table " + " ".join(argv if argv is not None else sys.argv[1:])
-    table = markdown(results, command.strip())
-    print(f"\n{len(jobs)} runs in {wall:.0f} s wall ({args.workers} workers)\n")
-    print(table)
-    if args.markdown:
-        atomic_write_text(args.markdown, table)
-    return 1 if any(r["outcome"] == Outcome.LOST.value for r in results) else 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
+    print(f"\n{len(jobs)} runs in {wall:.0f} s wall ({workers} workers)\n")
+    return markdown(results, command), any(r["outcome"] == Outcome.LOST.value for r in results)

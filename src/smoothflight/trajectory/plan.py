@@ -6,8 +6,13 @@ import math
 from dataclasses import dataclass
 from enum import StrEnum
 
+from smoothflight.errors import SmoothflightError
 from smoothflight.mission import Mission
 from smoothflight.trajectory.segment import Segment
+
+
+class PlanOptionsError(SmoothflightError):
+    """Plan options that name no mode or give a tension outside its range."""
 
 
 class PositionMode(StrEnum):
@@ -44,11 +49,18 @@ class PlanOptions:
 
     def __post_init__(self) -> None:
         # Accept the enums' string values too, so options read from files compare by identity.
-        object.__setattr__(self, "position", PositionMode(self.position))
-        object.__setattr__(self, "ends", EndTangents(self.ends))
-        object.__setattr__(self, "speed", SpeedMode(self.speed))
-        if not (math.isfinite(self.alpha) and self.alpha >= 0.0):
-            raise ValueError(f"tension alpha must be finite and >= 0, got {self.alpha}")
+        for name, kind in (("position", PositionMode), ("ends", EndTangents), ("speed", SpeedMode)):
+            value = getattr(self, name)
+            try:
+                object.__setattr__(self, name, kind(value))
+            except ValueError:
+                allowed = ", ".join(member.value for member in kind)
+                raise PlanOptionsError(f"{name}: unknown value {value!r} (choose one of {allowed})") from None
+        alpha = self.alpha
+        if isinstance(alpha, bool) or not isinstance(alpha, int | float) or not (
+            math.isfinite(alpha) and alpha >= 0.0
+        ):
+            raise PlanOptionsError(f"alpha: the tension must be a finite number >= 0, got {alpha!r}")
 
 
 @dataclass(frozen=True)
