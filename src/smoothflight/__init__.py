@@ -1,5 +1,8 @@
 """smoothflight: trajectory smoothing and transition management for a small autonomous helicopter.
 
+``import smoothflight as sf``: ``sf.load_mission``, ``sf.example``, ``sf.plan``, ``sf.fly``,
+``sf.trim``, ``sf.campaign`` (``smoothflight.api``).
+
 The layers follow ``ARCHITECTURE.md``: mission → trajectory → fsm → control → plant, with the
 simulator, experiments and the command line on top.
 """
@@ -10,3 +13,48 @@ from smoothflight import compile_cache as _compile_cache
 
 # Before any compiled module is imported: numba must not load a cache built from other sources.
 _compile_cache.refresh()
+
+__all__ = [
+    "Flight",
+    "SmoothflightError",
+    "__version__",
+    "campaign",
+    "configuration",
+    "example",
+    "example_names",
+    "fly",
+    "load_mission",
+    "load_vehicle",
+    "plan",
+    "trim",
+]
+
+_LAZY = {
+    "Flight": "smoothflight.api",
+    "campaign": "smoothflight.api",
+    "fly": "smoothflight.api",
+    "plan": "smoothflight.api",
+    "trim": "smoothflight.api",
+    "configuration": "smoothflight.sim.configurations",
+    "example": "smoothflight.example_missions",
+    "example_names": "smoothflight.example_missions",
+    "load_mission": "smoothflight.formats",
+    "load_vehicle": "smoothflight.sim.vehicle",
+    "SmoothflightError": "smoothflight.errors",
+}
+"""The API's names and the module each comes from, imported on first use: ``import smoothflight``
+loads neither numpy nor numba."""
+
+
+def __getattr__(name: str) -> object:
+    if name not in _LAZY:
+        raise AttributeError(f"module 'smoothflight' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(_LAZY[name]), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

@@ -10,6 +10,16 @@ import importlib
 import os
 import platform
 
+__all__ = [
+    "control",
+    "estimation",
+    "fsm",
+    "plant",
+    "sim",
+    "trajectory",
+]
+"""The public modules (``from smoothflight.bench import *`` imports them)."""
+
 LAYERS = ("trajectory", "fsm", "plant", "control", "sim", "estimation")
 """Modules ``smoothflight.bench.<layer>``, measured in this order when present."""
 

@@ -1,2 +1,12 @@
 """Control layer (floor 3): discrete PIDs, the Hermite gain scheduler, the autopilot cascade and the
 bumpless manual/automatic transfer of Fig. 2."""
+
+__all__ = [
+    "autopilot",
+    "design",
+    "gains",
+    "manual",
+    "pid",
+    "schedule",
+]
+"""The public modules (``from smoothflight.control import *`` imports them)."""

@@ -4,3 +4,21 @@ compiled derivative and RK4 integrator with ground contact, trim, linearisation 
 Modules: ``params`` (vehicle data), ``state`` (vector layouts), ``dynamics`` (ẋ), ``integrate``
 (``step``), ``trim`` (trim, linearise), ``wind`` (wind models); docs/plant.md describes the API.
 """
+
+__all__ = [
+    "airframe",
+    "compiled",
+    "dynamics",
+    "engine",
+    "errors",
+    "gusts",
+    "integrate",
+    "outputs",
+    "params",
+    "rotor",
+    "state",
+    "tail",
+    "trim",
+    "wind",
+]
+"""The public modules (``from smoothflight.plant import *`` imports them)."""

@@ -1,0 +1,198 @@
+"""The Python API, ``import smoothflight as sf``: a mission file to a plan, a flight and its §7
+metrics in a few calls, with the same defaults and the same errors as the command line (each a
+:class:`~smoothflight.errors.SmoothflightError` that names the setting, never a flag).
+
+    mission = sf.load_mission(sf.example("square-30"))
+    plan = sf.plan(mission, position="catmull-rom", speed="ramp")
+    flight = sf.fly(plan, config="sr", seed=1, wind=1.0)
+    flight.completed, flight.metrics.position_error_m, flight.log["x"]
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from pathlib import Path
+
+from smoothflight.errors import SmoothflightError
+from smoothflight.formats import load_mission
+from smoothflight.mission import Mission, check_turns
+from smoothflight.plant.trim import TrimPoint
+from smoothflight.sim.configurations import CATMULL_ROM_ALPHA, configuration
+from smoothflight.sim.estimator import EstimatorKind, EstimatorSettings
+from smoothflight.sim.log import FlightLog
+from smoothflight.sim.loop import Flight as SimFlight
+from smoothflight.sim.loop import SimSettings
+from smoothflight.sim.metrics import Metrics, flight_metrics
+from smoothflight.sim.vehicle import Vehicle, load_vehicle
+from smoothflight.trajectory.build import build_plan
+from smoothflight.trajectory.plan import Plan, PlanOptions, PositionMode
+
+__all__ = ["ApiError", "Flight", "campaign", "fly", "load_mission", "plan", "trim"]
+
+POSITIONS = ("linear", "catmull-rom", "cardinal")
+"""``position`` of :func:`plan`: straight lines, Catmull-Rom (cardinal with α = ½), or a cardinal
+spline of tension ``alpha``."""
+
+
+ESTIMATORS = tuple(kind.value for kind in EstimatorKind)
+"""What a flight flies on: the true state (the paper's tests) or the EKF's estimate."""
+
+
+class ApiError(SmoothflightError):
+    """Arguments of an API call that do not fit together or name nothing known."""
+
+
+def _mission(source: Mission | str | Path) -> Mission:
+    mission = source if isinstance(source, Mission) else load_mission(source)
+    check_turns(mission)
+    return mission
+
+
+def plan_options(
+    position: str = "catmull-rom", speed: str = "ramp", ends: str = "extrapolate", alpha: float | None = None
+) -> PlanOptions:
+    """The :class:`PlanOptions` of :func:`plan`'s arguments (``alpha`` only with ``cardinal``)."""
+    if position not in POSITIONS:
+        raise ApiError(f"position: unknown value {position!r} (choose one of {', '.join(POSITIONS)})")
+    if alpha is not None and position != "cardinal":
+        raise ApiError(f"alpha: a tension is for position 'cardinal', not {position!r}")
+    mode = PositionMode.LINEAR if position == "linear" else PositionMode.CARDINAL
+    tension = CATMULL_ROM_ALPHA if alpha is None else alpha
+    return PlanOptions(position=mode, alpha=tension, ends=ends, speed=speed)
+
+
+def plan(
+    mission: Mission | str | Path,
+    position: str = "catmull-rom",
+    speed: str = "ramp",
+    ends: str = "extrapolate",
+    alpha: float | None = None,
+) -> Plan:
+    """The smoothed plan (§5) of a mission or a mission file, as ``smoothflight plan`` builds it."""
+    return build_plan(_mission(mission), plan_options(position, speed, ends, alpha))
+
+
+@dataclass(frozen=True)
+class Flight:
+    """A flown mission: the simulator's flight (its log, end, states) and Eq. 7's metrics."""
+
+    flown: SimFlight
+
+    @property
+    def completed(self) -> bool:
+        """The mission ended as planned."""
+        return self.flown.completed
+
+    @property
+    def log(self) -> FlightLog:
+        """One row per tick; ``log["x"]`` is a numpy column, ``log.columns`` their names."""
+        return self.flown.log
+
+    @property
+    def states(self) -> tuple[str, ...]:
+        return self.flown.states
+
+    @property
+    def duration_s(self) -> float:
+        return self.flown.duration_s
+
+    @cached_property
+    def metrics(self) -> Metrics:
+        """E per quantity (Eq. 7), the control effort and ``position_error_m``."""
+        return flight_metrics(self.flown.log)
+
+
+def _smoothing(options: PlanOptions) -> str:
+    shape = "straight lines" if options.position is PositionMode.LINEAR else f"cardinal α {options.alpha:g}"
+    return f"{shape}, {options.speed.value} speed"
+
+
+def _plan_for(what: Plan | Mission | str | Path, config: str | None) -> Plan:
+    if not isinstance(what, Plan):
+        options = configuration(config).options() if config is not None else plan_options()
+        return build_plan(_mission(what), options)
+    if config is not None:
+        wanted, given = configuration(config).options(what.options.ends), what.options
+        if (wanted.position, wanted.speed) != (given.position, given.speed) or (
+            given.position is PositionMode.CARDINAL and given.alpha != wanted.alpha
+        ):
+            raise ApiError(f"config: {config!r} flies {_smoothing(wanted)}; the plan has {_smoothing(given)}")
+    return what
+
+
+def fly(
+    what: Plan | Mission | str | Path,
+    config: str | None = None,
+    seed: int = 0,
+    wind: float = 1.0,
+    estimator: str = "none",
+    params: str | Path | None = None,
+    gains: str | Path | None = None,
+    vehicle: Vehicle | None = None,
+) -> Flight:
+    """Fly a plan, a mission or a mission file on the X-Cell model in the paper's turning wind of
+    ``wind`` m/s seeded by ``seed``, as ``smoothflight fly`` does. ``config`` names a §7.1
+    configuration (nn, nr, sn, sr, ss): it smooths a mission, and a plan must have been smoothed
+    that way. ``params`` and ``gains`` (files) or ``vehicle`` (:func:`load_vehicle`) fly another
+    vehicle; ``estimator="ekf"`` flies on the Kalman filter's estimate."""
+    from smoothflight.sim.loop import fly as fly_plan
+
+    if vehicle is not None and (params is not None or gains is not None):
+        raise ApiError("vehicle: give either vehicle or params and gains, not both")
+    if estimator not in ESTIMATORS:
+        choices = ", ".join(ESTIMATORS)
+        raise ApiError(f"estimator: unknown estimator {estimator!r} (choose one of {choices})")
+    chosen = vehicle if vehicle is not None else load_vehicle(params, gains)
+    settings = SimSettings(wind_mps=wind, seed=seed, estimator=EstimatorSettings(EstimatorKind(estimator)))
+    return Flight(fly_plan(_plan_for(what, config), settings, chosen.autopilot, chosen.params))
+
+
+def trim(speed: float = 0.0, params: str | Path | None = None) -> TrimPoint:
+    """The trim in level flight at ``speed`` m/s (0: hover) of the packaged X-Cell or of the
+    vehicle file ``params``, as ``smoothflight trim`` prints it."""
+    from smoothflight.plant.params import load_params, to_array
+    from smoothflight.plant.trim import trim as trim_plant
+
+    return trim_plant(float(speed), to_array(load_params(params)))
+
+
+def campaign(
+    suite: str = "quick",
+    out: str | Path = "campaign",
+    seeds: int | None = None,
+    workers: int | None = None,
+    dask: str | None = None,
+    ends: str = "repeat",
+    estimator: str = "none",
+    params: str | Path | None = None,
+    gains: str | Path | None = None,
+    examples: str | Path | None = None,
+):
+    """Fly a §7 campaign and write metrics.csv, the figures and the reports into ``out``, as
+    ``smoothflight campaign`` does; returns its ``CampaignOutcome`` (records, table, claims).
+    ``dask`` is a scheduler address (needs the ``smoothflight[dask]`` extra)."""
+    from smoothflight.experiments.campaign import CampaignOptions, run_campaign
+    from smoothflight.experiments.runner import DaskCluster, LocalPool, default_workers
+    from smoothflight.experiments.scenarios import default_examples_dir, suite_by_name
+
+    if dask is not None and workers is not None:
+        raise ApiError("workers: not used with dask (the cluster decides its workers)")
+    if workers is not None and workers < 1:
+        raise ApiError(f"workers: must be at least 1, got {workers}")
+    if estimator not in ESTIMATORS:
+        choices = ", ".join(ESTIMATORS)
+        raise ApiError(f"estimator: unknown estimator {estimator!r} (choose one of {choices})")
+    chosen = suite_by_name(suite)
+    backend = DaskCluster(dask) if dask is not None else LocalPool(workers or default_workers())
+    options = CampaignOptions(
+        chosen,
+        seeds if seeds is not None else chosen.seeds,
+        Path(out),
+        backend,
+        Path(examples) if examples is not None else default_examples_dir(),
+        PlanOptions(ends=ends).ends,
+        estimator,
+        load_vehicle(params, gains),
+    )
+    return run_campaign(options)
