@@ -12,6 +12,17 @@ import os
 import platform
 from importlib import metadata
 
+__all__ = [
+    "campaign",
+    "control",
+    "estimation",
+    "fsm",
+    "plant",
+    "sim",
+    "trajectory",
+]
+"""The public modules (``from smoothflight.bench import *`` imports them)."""
+
 LAYERS = ("trajectory", "fsm", "plant", "control", "sim", "estimation", "campaign")
 """Modules ``smoothflight.bench.<layer>``, measured in this order when present."""
 
