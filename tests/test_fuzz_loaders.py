@@ -10,7 +10,7 @@ import math
 from pathlib import Path
 
 import yaml
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from smoothflight.errors import MissionError, SmoothflightError
@@ -225,41 +225,43 @@ def near_valid_waypoints(draw) -> list[Waypoint]:
 
 stations = st.floats(-40.0, 40.0)
 heights = st.floats(1.0, 20.0)
-cruise_speeds = st.one_of(st.floats(0.5, 3.0), st.floats(0.5, 10.0))
+cruise_speeds = st.floats(0.5, 3.0)
 hovers = st.one_of(st.just(0.0), st.floats(0.0, 10.0))
 
 
 @st.composite
 def valid_waypoints(draw) -> list[Waypoint]:
-    """Built to keep every rule of ``validate`` under the default settings: a ground start, a
-    vertical takeoff, distinct successive positions, no two successive stops, speeds 0 or in
-    (v_ε, max_speed], hovers only at stops, optionally a vertical landing below a stop. Only the
-    turn rule (``check_turns``) and the plan builder's own checks may still refuse one."""
-    x0, y0 = draw(stations), draw(stations)
-    points = [Waypoint(x0, y0, 0.0, 0.0), Waypoint(x0, y0, draw(heights), 0.0, draw(hovers))]
+    """Built to keep every rule under the default settings: a ground start, a vertical takeoff,
+    no two successive stops, hovers only at stops, optionally a vertical landing below a stop, and
+    legs of 10–60 m that turn by at most 80° (climbing at most 3 m) flown at up to 3 m/s. Every
+    turn then fits: its angle stays under 86°, so it takes at most v²/a_lat · tan(43°) = 4.2 m of
+    a leg, which gives at least half its 10 m."""
+    x, y, alt = draw(stations), draw(stations), draw(heights)
+    points = [Waypoint(x, y, 0.0, 0.0), Waypoint(x, y, alt, 0.0, draw(hovers))]
+    heading = draw(st.floats(-math.pi, math.pi))
+
+    def leg(stop: bool) -> Waypoint:
+        nonlocal x, y, alt, heading
+        heading += math.radians(draw(st.floats(-80.0, 80.0)))
+        length = draw(st.floats(10.0, 60.0))
+        x, y = x + length * math.cos(heading), y + length * math.sin(heading)
+        alt = min(20.0, max(1.0, alt + draw(st.floats(-3.0, 3.0))))
+        return Waypoint(x, y, alt, 0.0 if stop else draw(cruise_speeds), draw(hovers) if stop else 0.0)
+
     for _ in range(draw(st.integers(1, 5))):
-        stop = points[-1].v != 0.0 and draw(st.booleans())
-        point = Waypoint(
-            draw(stations), draw(stations), draw(heights),
-            0.0 if stop else draw(cruise_speeds), draw(hovers) if stop else 0.0,
-        )
-        assume(point.position != points[-1].position)
-        points.append(point)
+        points.append(leg(stop=points[-1].v != 0.0 and draw(st.booleans())))
     if draw(st.booleans()):
         if points[-1].v != 0.0:
-            stop = Waypoint(draw(stations), draw(stations), draw(heights), 0.0, draw(hovers))
-            assume(stop.position != points[-1].position)
-            points.append(stop)
+            points.append(leg(stop=True))
         points.append(Waypoint(points[-1].x, points[-1].y, 0.0, 0.0))
     return points
 
 
 @st.composite
 def mostly_valid_missions(draw) -> tuple[list[Waypoint], Settings, bool]:
-    """(waypoints, settings, built valid). Three draws in four keep every rule but the turn rule, so
-    that acceptance is exercised; the fourth is a near-valid draw with fuzzed settings, so that the
-    refusals are too."""
-    if draw(st.integers(0, 3)) > 0:
+    """(waypoints, settings, built valid). Seven draws in eight keep every rule, so that acceptance
+    is exercised; the eighth is a near-valid draw with fuzzed settings, so that the refusals are."""
+    if draw(st.integers(0, 7)) < 7:
         return draw(valid_waypoints()), Settings(), True
     return draw(near_valid_waypoints()), draw(st.one_of(st.just(Settings()), limits)), False
 
@@ -279,7 +281,8 @@ def test_validation_raises_only_mission_errors_and_accepts_only_valid_missions()
         try:
             check_turns(mission)
         except MissionError as error:
-            assert "\n" not in str(error) and "leg too short to turn" in str(error)
+            assert not built_valid, error
+            assert "\n" not in str(error)
             return
         counts["accepted"] += 1
         # Accepted: the rules §5 and this project state hold (independent re-check of the main ones).
@@ -292,23 +295,24 @@ def test_validation_raises_only_mission_errors_and_accepts_only_valid_missions()
 
     counts = {"examples": 0, "accepted": 0}
     check(counts)
-    assert counts["accepted"] >= counts["examples"] // 4, counts
+    assert counts["accepted"] >= counts["examples"] // 2, counts
 
 
 def test_a_valid_mission_plans_or_is_refused_by_a_mission_error():
-    """The plan builder's own refusals (speed schedule, endurance) are MissionErrors too, and a
-    plan it returns holds only finite lengths and times."""
+    """A mission built valid plans; the plan builder's own refusals (speed schedule, endurance) of
+    the others are MissionErrors too, and a plan it returns holds only finite lengths and times."""
 
     @settings(max_examples=40, deadline=None)
     @given(drawn=mostly_valid_missions())
     def check(counts, drawn):
-        points, limits, _ = drawn
+        points, limits, built_valid = drawn
         counts["examples"] += 1
         try:
             mission = make_mission("fuzz", points, limits)
             check_turns(mission)
             plan = build_plan(mission)
-        except MissionError:
+        except MissionError as error:
+            assert not built_valid, error
             return
         counts["accepted"] += 1
         assert all(math.isfinite(s.length) and math.isfinite(s.time) for s in plan.segments)
@@ -316,4 +320,4 @@ def test_a_valid_mission_plans_or_is_refused_by_a_mission_error():
 
     counts = {"examples": 0, "accepted": 0}
     check(counts)
-    assert counts["accepted"] >= counts["examples"] // 4, counts
+    assert counts["accepted"] >= counts["examples"] // 2, counts
