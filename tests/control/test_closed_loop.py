@@ -1,4 +1,4 @@
-"""The cascade on the plant, in the paper's 1 m/s randomly turning wind (the tracking goals of docs/sim.md)."""
+"""The cascade on the plant, in the paper's 1 m/s randomly turning wind (docs/sim.md's goals)."""
 
 from __future__ import annotations
 
