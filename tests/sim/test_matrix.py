@@ -1,6 +1,6 @@
 """Issue 5 §4: every example mission flies Off → End in the paper's wind under every configuration.
 
-The full matrix (12 missions × 5 configurations × 5 seeds) is ``python -m smoothflight.sim.check``
+The full matrix (12 missions × 5 configurations × 5 seeds) is ``smoothflight check``
 (docs/sim.md gives its figures); here: every mission × configuration with seed 0, and the two
 shortest missions (hover, line-5) with seeds 1-4 as well.
 """
