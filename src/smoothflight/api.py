@@ -23,6 +23,7 @@ from smoothflight.sim.estimator import EstimatorKind, EstimatorSettings
 from smoothflight.sim.log import FlightLog
 from smoothflight.sim.loop import Flight as SimFlight
 from smoothflight.sim.loop import SimSettings
+from smoothflight.sim.loop import fly as fly_plan
 from smoothflight.sim.metrics import Metrics, flight_metrics
 from smoothflight.sim.vehicle import Vehicle, load_vehicle
 from smoothflight.trajectory.build import build_plan
@@ -136,8 +137,6 @@ def fly(
     configuration (nn, nr, sn, sr, ss): it smooths a mission, and a plan must have been smoothed
     that way. ``params`` and ``gains`` (files) or ``vehicle`` (:func:`load_vehicle`) fly another
     vehicle; ``estimator="ekf"`` flies on the Kalman filter's estimate."""
-    from smoothflight.sim.loop import fly as fly_plan
-
     if vehicle is not None and (params is not None or gains is not None):
         raise ApiError("vehicle: give either vehicle or params and gains, not both")
     if estimator not in ESTIMATORS:
@@ -145,7 +144,8 @@ def fly(
         raise ApiError(f"estimator: unknown estimator {estimator!r} (choose one of {choices})")
     chosen = vehicle if vehicle is not None else load_vehicle(params, gains)
     settings = SimSettings(wind_mps=wind, seed=seed, estimator=EstimatorSettings(EstimatorKind(estimator)))
-    return Flight(fly_plan(_plan_for(what, config), settings, chosen.autopilot, chosen.params))
+    flown = fly_plan(_plan_for(what, config), settings, autopilot=chosen.autopilot, params=chosen.params)
+    return Flight(flown)
 
 
 def trim(speed: float = 0.0, params: str | Path | None = None) -> TrimPoint:

@@ -50,7 +50,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="what the FSM and autopilot fly on: none, the true state (§7, default), or ekf, the "
         "Kalman-filter estimate from simulated sensors (give it its own --out: the cache is per run)",
     )
-    add_vehicle_arguments(parser, " (give it its own --out: the cache is per run)")
+    add_vehicle_arguments(parser, "; a run cached for another vehicle is flown again")
     parser.set_defaults(func=run)
 
 

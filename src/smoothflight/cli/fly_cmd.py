@@ -183,7 +183,7 @@ def run(args: argparse.Namespace) -> int:
     if args.geojson and mission.home is None:
         raise MissionError(mission.source, "GeoJSON needs a geodetic home: the mission has none", "home")
     plan = build_plan(mission, options)
-    flight = fly(plan, settings, vehicle.autopilot, vehicle.params, realtime=args.realtime)
+    flight = fly(plan, settings, autopilot=vehicle.autopilot, params=vehicle.params, realtime=args.realtime)
     if args.geojson:
         flown = np.column_stack([flight.log["x"], flight.log["y"], flight.log["z"]])
         write_geojson(args.geojson, mission, sample_plan(plan).position_ned_m, flown)

@@ -101,7 +101,7 @@ def fly_spec(spec: RunSpec):
     plan = build_plan(spec.scenario.mission, configuration(spec.config).options(spec.ends))
     estimator = EstimatorSettings(EstimatorKind(spec.estimator))
     settings = SimSettings(wind_mps=PAPER_WIND_MPS, seed=spec.seed, estimator=estimator)
-    return fly(plan, settings, spec.vehicle.autopilot, spec.vehicle.params)
+    return fly(plan, settings, autopilot=spec.vehicle.autopilot, params=spec.vehicle.params)
 
 
 def run_one(spec: RunSpec) -> RunRecord:
