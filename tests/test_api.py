@@ -13,6 +13,8 @@ import pytest
 import smoothflight as sf
 from smoothflight.api import ApiError
 from smoothflight.errors import SmoothflightError
+from smoothflight.experiments import flight
+from smoothflight.experiments.scenarios import SUITES
 from smoothflight.formats import load_mission
 from smoothflight.plant.params import load_params, to_array
 from smoothflight.plant.trim import trim as plant_trim
@@ -21,6 +23,7 @@ from smoothflight.sim.loop import SimSettings
 from smoothflight.sim.loop import fly as sim_fly
 from smoothflight.trajectory.build import build_plan
 from smoothflight.trajectory.plan import PlanOptions, PositionMode, SpeedMode
+from tests.experiments.doubles import synthetic_run
 
 SUBPACKAGES = (
     "bench", "cli", "control", "estimation", "experiments", "formats", "fsm", "plant", "sensors", "sim",
@@ -103,3 +106,14 @@ def test_fly_gives_the_simulators_flight_bit_for_bit_from_a_plan_a_mission_or_a_
 def test_trim_is_the_plants_trim_of_the_packaged_vehicle():
     point, reference = sf.trim(5.0), plant_trim(5.0, to_array(load_params()))
     assert np.array_equal(point.state, reference.state) and np.array_equal(point.controls, reference.controls)
+
+
+def test_campaign_runs_the_suite_into_its_folder(tmp_path, monkeypatch):
+    monkeypatch.setattr(flight, "run_one", synthetic_run)
+    outcome = sf.campaign(suite="quick", out=tmp_path / "q", workers=1)
+    quick = SUITES["quick"]
+    assert [(k.scenario, k.config, k.seed) for k in outcome.keys] == [
+        (s, c, 0) for s in quick.scenarios for c in quick.configs
+    ]
+    rows = (tmp_path / "q" / "metrics.csv").read_text().splitlines()
+    assert rows[0] == "scenario,config,seed,quantity,value" and rows[1].startswith("line-3,nn,0,")

@@ -105,7 +105,8 @@ BAD_GAINS = {
 }
 
 
-CASES = [(c, k) for c in ("fly", "render") for k in ("missing-params", "bad-params", *BAD_GAINS)] + [
+KINDS = ("missing-params", "bad-params", *BAD_GAINS)
+CASES = [(c, k) for c in ("fly", "render", "campaign") for k in KINDS] + [
     ("design", "missing-params"), ("design", "bad-params")
 ]
 
@@ -126,6 +127,7 @@ def test_a_bad_vehicle_or_gains_file_is_one_line_and_no_output(tmp_path, capsys,
         "fly": ["fly", HOVER, "--log", str(tmp_path / "f.csv")],
         "render": ["render", HOVER, "--csv", str(tmp_path / "r.csv")],
         "design": ["design", "--out", str(out)],
+        "campaign": ["campaign", "--suite", "quick", "--out", str(tmp_path / "c")],
     }[command]
     assert main([*argv, option, str(path)]) == 2
     err = capsys.readouterr().err
