@@ -80,6 +80,10 @@ def test_the_wheel_in_a_fresh_venv_runs_the_commands_and_the_api_from_an_empty_f
         shown = run([smoothflight, command, "--help"], empty, env)
         assert shown.startswith(f"usage: smoothflight {command} ")
     assert "plan_10k_waypoints_ms" in run([smoothflight, "bench", "--only", "trajectory"], empty, env)
+    inside = site / "smoothflight" / "data" / "gains.yaml"
+    refused = subprocess.run([smoothflight, "design", "--out", str(inside)], cwd=empty, env=env,
+                             capture_output=True, text=True, timeout=300)
+    assert refused.returncode == 2 and f"{inside}: is inside the installed package" in refused.stderr
 
     run([smoothflight, "campaign", "--suite", "quick", "--out", "q"], empty, env)
     with (empty / "q" / "metrics.csv").open() as handle:
