@@ -5,11 +5,14 @@ from __future__ import annotations
 import argparse
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from smoothflight.cli.smoothing_args import (
     add_render_argument,
     add_smoothing_arguments,
     options_from_args,
+    parse_position,
     render_mode_from_args,
 )
 from smoothflight.errors import UsageError
@@ -63,3 +66,34 @@ def test_bad_render_mode():
     expected = "--render: unknown value 'exact' \\(choose one of arc-length, paper\\)"
     with pytest.raises(UsageError, match=expected):
         render_mode_from_args(_parse("--render", "exact"))
+
+
+@pytest.mark.parametrize("command", ["plan", "render", "fly", "campaign"])
+def test_every_command_defaults_to_the_plan_defaults(command):
+    """One default per flag across the commands, and the help names the value parsed."""
+    from smoothflight.cli.fly_cmd import plan_options
+    from smoothflight.cli.main import build_parser
+
+    parser = build_parser(command)
+    argv = [command] if command == "campaign" else [command, "mission.yaml"]
+    args = parser.parse_args(argv)
+    defaults = PlanOptions()
+    assert args.ends == defaults.ends.value
+    if command == "campaign":
+        return
+    options = plan_options(args) if command == "fly" else options_from_args(args)
+    assert options == defaults
+    sub = next(a for a in parser._subparsers._group_actions[0].choices.values() if a.prog.endswith(command))
+    help_text = " ".join(sub.format_help().split())
+    assert f"default {defaults.position_name}" in help_text
+    assert f"default {defaults.ends.value}" in help_text
+
+
+@given(st.sampled_from(list(PositionMode)), st.floats(0.0, 1.0))
+def test_the_position_name_is_what_the_flag_reads_back(position, alpha):
+    """Output names a plan's position as --position spells it: parsing the name gives it back."""
+    options = PlanOptions(position=position, alpha=alpha)
+    mode, parsed_alpha = parse_position(options.position_name)
+    assert mode is position
+    if position is PositionMode.CARDINAL:
+        assert parsed_alpha == alpha

@@ -6,8 +6,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from smoothflight.cli.smoothing_args import add_ends_argument, ends_from_args
 from smoothflight.errors import UsageError
-from smoothflight.trajectory.plan import EndTangents
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -35,12 +35,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--examples", metavar="DIR", help="folder of the scenario missions (default: examples/)"
     )
-    parser.add_argument(
-        "--ends",
-        choices=[e.value for e in EndTangents],
-        default=EndTangents.REPEAT.value,
-        help="spline end tangents (default: repeat, the paper's [x1 x1 x2 x3], §8)",
-    )
+    add_ends_argument(parser)
     parser.add_argument(
         "--estimator",
         choices=("none", "ekf"),
@@ -69,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
         Path(args.out),
         backend,
         examples,
-        EndTangents(args.ends),
+        ends_from_args(args),
         args.estimator,
     )
     outcome = run_campaign(options)

@@ -21,6 +21,7 @@ from smoothflight.cli.fault_args import add_fault_arguments, faults_from_args
 from smoothflight.cli.mission_args import add_mission_arguments, load_for_flight
 from smoothflight.cli.plan_plot import plot_format
 from smoothflight.cli.smoothing_args import (
+    DEFAULTS,
     add_render_argument,
     add_smoothing_arguments,
     options_from_args,
@@ -98,13 +99,13 @@ def register(sub: argparse._SubParsersAction) -> None:
 def plan_options(args: argparse.Namespace) -> PlanOptions:
     """The smoothing flags, or the configuration ``--config`` names (not both)."""
     if args.config is None:
-        args.position = args.position or "catmull-rom"
-        args.speed = args.speed or "ramp"
+        args.position = args.position or DEFAULTS.position_name
+        args.speed = args.speed or DEFAULTS.speed.value
         return options_from_args(args)
     if args.position is not None or args.speed is not None:
         raise UsageError("--config: sets the position and speed modes; give it without --position, --speed")
     chosen = configuration(args.config)
-    args.position = "linear" if chosen.position.value == "linear" else "catmull-rom"
+    args.position = PlanOptions(position=chosen.position).position_name
     args.speed = chosen.speed.value
     return options_from_args(args)
 

@@ -8,7 +8,7 @@ import argparse
 from smoothflight.cli.mission_args import add_mission_arguments, load_for_flight
 from smoothflight.cli.smoothing_args import add_smoothing_arguments, options_from_args
 from smoothflight.trajectory.build import build_plan
-from smoothflight.trajectory.plan import Plan, PositionMode
+from smoothflight.trajectory.plan import Plan
 from smoothflight.trajectory.serialise import plan_to_json
 
 
@@ -32,9 +32,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 def format_table(plan: Plan) -> str:
     """One row per segment (length, time, start and end speed, hover) and the totals."""
     options = plan.options
-    position = "linear" if options.position is PositionMode.LINEAR else f"cardinal alpha={options.alpha:g}"
     lines = [
-        f"{plan.mission.name} ({plan.mission.source}): position {position}, ends {options.ends.value}, "
+        f"{plan.mission.name} ({plan.mission.source}): position {options.position_name}, "
+        f"ends {options.ends.value}, "
         f"speed {options.speed.value}",
         f"{'seg':>4} {'kind':<8} {'from':>5} {'to':>5} {'length_m':>11} {'time_s':>10} "
         f"{'v_start':>8} {'v_end':>8} {'hover_s':>8}",

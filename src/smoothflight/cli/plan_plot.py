@@ -27,7 +27,7 @@ def _title(plan: Plan) -> str:
     if options.position is PositionMode.LINEAR:
         position = "straight lines"
     else:
-        position = f"cardinal α = {options.alpha:g}, ends {options.ends.value}"
+        position = f"{options.position_name}, ends {options.ends.value}"
     return (
         f"{plan.mission.name}: {position}, speed {options.speed.value} — "
         f"{plan.total_length_m:.1f} m, {plan.total_time_s:.1f} s predicted"

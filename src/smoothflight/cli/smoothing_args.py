@@ -12,11 +12,11 @@ from typing import TypeVar
 
 from smoothflight.cli.values import bounded_float
 from smoothflight.errors import UsageError
-from smoothflight.trajectory.plan import EndTangents, PlanOptions, PositionMode, SpeedMode
+from smoothflight.trajectory.plan import CATMULL_ROM_ALPHA, EndTangents, PlanOptions, PositionMode, SpeedMode
 from smoothflight.trajectory.render import RenderMode
 
-CATMULL_ROM_ALPHA = 0.5
-"""Tension of ``--position catmull-rom`` (§5: Catmull-Rom splines are cardinal with α = ½)."""
+DEFAULTS = PlanOptions()
+"""Every command's smoothing defaults are those of :class:`PlanOptions`."""
 
 ALPHA_RANGE = (0.0, 1.0)
 """``cardinal=ALPHA`` accepts α in this closed range: 0 is the polygon's limit, above 1 the
@@ -34,19 +34,29 @@ def add_smoothing_arguments(parser: argparse.ArgumentParser) -> None:
     """--position, --ends and --speed, with the defaults of :class:`PlanOptions`."""
     group = parser.add_argument_group("smoothing (§5)")
     group.add_argument(
-        "--position", default="catmull-rom", metavar=POSITION_CHOICES,
+        "--position", default=DEFAULTS.position_name, metavar=POSITION_CHOICES,
         help="straight lines (§7.1 non smooth), Catmull-Rom, or a cardinal spline of tension "
-        "ALPHA in [0, 1] (Eq. 2); default catmull-rom",
+        f"ALPHA in [0, 1] (Eq. 2); default {DEFAULTS.position_name}",
     )
+    add_ends_argument(group)
     group.add_argument(
-        "--ends", default=EndTangents.EXTRAPOLATE.value, metavar=ENDS_CHOICES,
-        help="end tangents: the paper's repeated first point, or the extrapolated auxiliary point "
-        "of §8; default extrapolate",
+        "--speed", default=DEFAULTS.speed.value, metavar=SPEED_CHOICES,
+        help=f"speed schedule per segment; default {DEFAULTS.speed.value}",
     )
-    group.add_argument(
-        "--speed", default=SpeedMode.RAMP.value, metavar=SPEED_CHOICES,
-        help="speed schedule per segment; default ramp",
+
+
+def add_ends_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
+    """--ends, with the default of :class:`PlanOptions` (also for ``campaign``, which fixes the rest)."""
+    parser.add_argument(
+        "--ends", default=DEFAULTS.ends.value, metavar=ENDS_CHOICES,
+        help="end tangents: the paper's §7 repeated first point [x1 x1 x2 x3], or the extrapolated "
+        f"auxiliary point of §8; default {DEFAULTS.ends.value}",
     )
+
+
+def ends_from_args(args: argparse.Namespace) -> EndTangents:
+    """The :class:`EndTangents` ``--ends`` asks for; a bad value raises UsageError."""
+    return _choice("--ends", args.ends, EndTangents)
 
 
 def add_render_argument(parser: argparse.ArgumentParser) -> None:
@@ -81,7 +91,7 @@ def parse_position(text: str) -> tuple[PositionMode, float]:
 def options_from_args(args: argparse.Namespace) -> PlanOptions:
     """The :class:`PlanOptions` the smoothing flags ask for; a bad value raises UsageError."""
     position, alpha = parse_position(args.position)
-    ends = _choice("--ends", args.ends, EndTangents)
+    ends = ends_from_args(args)
     speed = _choice("--speed", args.speed, SpeedMode)
     return PlanOptions(position=position, alpha=alpha, ends=ends, speed=speed)
 

@@ -15,7 +15,6 @@ from smoothflight.experiments.cache import RunCache
 from smoothflight.experiments.claims import ClaimResult, evaluate_all
 from smoothflight.experiments.document import Image, to_html, to_markdown
 from smoothflight.experiments.figures import save_png
-from smoothflight.experiments.flight import PAPER_ENDS
 from smoothflight.experiments.record import RunRecord
 from smoothflight.experiments.report import RunInfo, build_report
 from smoothflight.experiments.runner import (
@@ -28,7 +27,7 @@ from smoothflight.experiments.runner import (
 )
 from smoothflight.experiments.scenarios import RunKey, Suite, load_suite, run_keys
 from smoothflight.experiments.table import MetricTable, table_from_records, write_metrics_csv
-from smoothflight.trajectory.plan import EndTangents
+from smoothflight.trajectory.plan import DEFAULT_ENDS, EndTangents
 
 TRACE_SEED = 0
 """The seed whose flights the path and schedule figures draw."""
@@ -41,7 +40,7 @@ class CampaignOptions:
     out_dir: Path
     backend: Backend
     examples_dir: Path
-    ends: EndTangents = PAPER_ENDS
+    ends: EndTangents = DEFAULT_ENDS
     estimator: str = "none"
     """What every run flies on: "none" (the true state, §7) or "ekf" (the estimate, issue 9)."""
 

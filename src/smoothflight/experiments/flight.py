@@ -30,14 +30,10 @@ from smoothflight.sim.metrics import (
     ned_velocity,
 )
 from smoothflight.trajectory.build import build_plan
-from smoothflight.trajectory.plan import EndTangents
+from smoothflight.trajectory.plan import DEFAULT_ENDS, EndTangents
 
 PAPER_WIND_MPS = 1.0
 """§7: "a wind perturbation of 1 m/s in a randomly changing direction"."""
-
-PAPER_ENDS = EndTangents.REPEAT
-"""§8: the paper's spline repeats the first point, [x_1 x_1 x_2 x_3]; §7.1's first-segment
-curvature comes from it."""
 
 TRACE_EVERY = 5
 """Keep every 5th tick (10 Hz at T_s = 0.02 s) in a trace: enough for a path drawn at metre scale."""
@@ -52,7 +48,7 @@ class RunSpec:
     scenario: Scenario
     config: str
     seed: int
-    ends: EndTangents = PAPER_ENDS
+    ends: EndTangents = DEFAULT_ENDS
     with_trace: bool = False
     estimator: str = EstimatorKind.NONE.value
 

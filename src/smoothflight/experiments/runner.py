@@ -18,12 +18,12 @@ from typing import TextIO
 
 from smoothflight.errors import SmoothflightError, UsageError
 from smoothflight.experiments.cache import RunCache, code_fingerprint, run_fingerprint
-from smoothflight.experiments.flight import PAPER_ENDS, RunSpec
+from smoothflight.experiments.flight import RunSpec
 from smoothflight.experiments.progress import Progress
 from smoothflight.experiments.record import RunRecord
 from smoothflight.experiments.scenarios import RunKey, Scenario
 from smoothflight.trajectory.build import build_plan
-from smoothflight.trajectory.plan import EndTangents
+from smoothflight.trajectory.plan import DEFAULT_ENDS, EndTangents
 
 RunFunction = Callable[[RunSpec], RunRecord]
 
@@ -93,7 +93,7 @@ def run_all(
     cache: RunCache,
     backend: Backend,
     stream: TextIO,
-    ends: EndTangents = PAPER_ENDS,
+    ends: EndTangents = DEFAULT_ENDS,
     trace_seed: int = 0,
     estimator: str = "none",
 ) -> tuple[dict[RunKey, RunRecord], int]:

@@ -17,10 +17,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from smoothflight.errors import UsageError
-from smoothflight.trajectory.plan import EndTangents, PlanOptions, PositionMode, SpeedMode
-
-CATMULL_ROM_ALPHA = 0.5
-"""§5: Catmull-Rom splines are the cardinal splines with α = ½."""
+from smoothflight.trajectory.plan import (
+    CATMULL_ROM_ALPHA,
+    DEFAULT_ENDS,
+    EndTangents,
+    PlanOptions,
+    PositionMode,
+    SpeedMode,
+)
 
 
 @dataclass(frozen=True)
@@ -32,7 +36,7 @@ class Configuration:
     speed: SpeedMode
     description: str
 
-    def options(self, ends: EndTangents = EndTangents.EXTRAPOLATE) -> PlanOptions:
+    def options(self, ends: EndTangents = DEFAULT_ENDS) -> PlanOptions:
         """The plan options of this configuration."""
         return PlanOptions(position=self.position, alpha=CATMULL_ROM_ALPHA, ends=ends, speed=self.speed)
 

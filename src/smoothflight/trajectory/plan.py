@@ -9,6 +9,9 @@ from enum import StrEnum
 from smoothflight.mission import Mission
 from smoothflight.trajectory.segment import Segment
 
+CATMULL_ROM_ALPHA = 0.5
+"""§5: Catmull-Rom splines are the cardinal splines with α = ½."""
+
 
 class PositionMode(StrEnum):
     """Trajectory through the waypoints: straight lines (§7.1 "non smooth") or a cardinal spline."""
@@ -24,6 +27,10 @@ class EndTangents(StrEnum):
     EXTRAPOLATE = "extrapolate"
 
 
+DEFAULT_ENDS = EndTangents.EXTRAPOLATE
+"""Every command's ``--ends``: §8's extrapolated point, not §7's repeated one (docs/trajectory.md)."""
+
+
 class SpeedMode(StrEnum):
     """Speed schedule per segment (§5, §7.1, §8 Fig. 19)."""
 
@@ -35,11 +42,14 @@ class SpeedMode(StrEnum):
 
 @dataclass(frozen=True)
 class PlanOptions:
-    """How a mission is smoothed. Defaults: Catmull-Rom (α = ½), extrapolated ends, ramp speeds."""
+    """How a mission is smoothed. Defaults: Catmull-Rom (α = ½), extrapolated ends, ramp speeds.
+
+    Extrapolated ends (§8's x₋₁ = 2 x1 − x2) rather than §7's repeated first point: the first
+    tangent then continues the first chord instead of being half of it (docs/trajectory.md)."""
 
     position: PositionMode = PositionMode.CARDINAL
-    alpha: float = 0.5
-    ends: EndTangents = EndTangents.EXTRAPOLATE
+    alpha: float = CATMULL_ROM_ALPHA
+    ends: EndTangents = DEFAULT_ENDS
     speed: SpeedMode = SpeedMode.RAMP
 
     def __post_init__(self) -> None:
@@ -49,6 +59,15 @@ class PlanOptions:
         object.__setattr__(self, "speed", SpeedMode(self.speed))
         if not (math.isfinite(self.alpha) and self.alpha >= 0.0):
             raise ValueError(f"tension alpha must be finite and >= 0, got {self.alpha}")
+
+    @property
+    def position_name(self) -> str:
+        """The position mode as ``--position`` spells it: linear, catmull-rom or cardinal=ALPHA."""
+        if self.position is PositionMode.LINEAR:
+            return "linear"
+        if self.alpha == CATMULL_ROM_ALPHA:
+            return "catmull-rom"
+        return f"cardinal={float(self.alpha)!r}"
 
 
 @dataclass(frozen=True)

@@ -41,7 +41,7 @@ def plan_to_dict(plan: Plan) -> dict:
         "name": plan.mission.name,
         "source": plan.mission.source,
         "options": {
-            "position": options.position.value,
+            "position": options.position_name,
             "alpha": options.alpha,
             "ends": options.ends.value,
             "speed": options.speed.value,
