@@ -39,6 +39,12 @@ class Settings:
     max_lateral_accel_mps2: float = 2.0
     """a_lat of the tightest turn, R = v² / a_lat: half the ±4 m/s² the autopilot's velocity loops
     may command (data/gains.yaml), the rest kept for tracking; about an 11.5° bank."""
+    descent_height_m: float = 1.0
+    """The landing hands over from the landing segment (WP_land) to Descent at this height (§6.5)."""
+    descent_speed_mps: float = 0.3
+    """Descent's sink rate, held until touchdown is reported."""
+    descent_ramp_mps2: float = 0.5
+    """How fast Descent changes its sink rate from the landing segment's speed to ``descent_speed``."""
 
 
 SETTING_KEYS = {
@@ -48,6 +54,9 @@ SETTING_KEYS = {
     "takeoff_speed": "takeoff_speed_mps",
     "landing_speed": "landing_speed_mps",
     "max_lateral_accel": "max_lateral_accel_mps2",
+    "descent_height": "descent_height_m",
+    "descent_speed": "descent_speed_mps",
+    "descent_ramp": "descent_ramp_mps2",
 }
 """File key → ``Settings`` field. File keys carry no unit suffix; the README gives the units."""
 
@@ -220,9 +229,9 @@ def _validate_settings(settings: Settings, source: str) -> None:
         value = getattr(settings, field_name)
         if not math.isfinite(value):
             raise MissionError(source, f"'{key}' must be finite, got {value}", "settings")
-        if key == "reserve":
+        if key in ("reserve", "descent_height"):
             if value < 0.0:
-                raise MissionError(source, f"'reserve' must not be negative, got {value}", "settings")
+                raise MissionError(source, f"'{key}' must not be negative, got {value}", "settings")
         elif value <= 0.0:
             raise MissionError(source, f"'{key}' must be positive, got {value}", "settings")
     if settings.reserve_s >= settings.endurance_s:
@@ -231,7 +240,7 @@ def _validate_settings(settings: Settings, source: str) -> None:
             f"'reserve' ({settings.reserve_s} s) must be below 'endurance' ({settings.endurance_s} s)",
             "settings",
         )
-    for key in ("takeoff_speed", "landing_speed"):
+    for key in ("takeoff_speed", "landing_speed", "descent_speed"):
         value = getattr(settings, SETTING_KEYS[key])
         if value > settings.max_speed_mps:
             raise MissionError(

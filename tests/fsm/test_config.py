@@ -13,7 +13,7 @@ from smoothflight.trajectory.render import RenderMode
 
 @pytest.mark.parametrize(
     ("field", "value"),
-    [("ts_s", 0.0), ("ts_s", math.nan), ("rotor_tolerance", -0.1), ("descent_speed_mps", math.inf),
+    [("ts_s", 0.0), ("ts_s", math.nan), ("rotor_tolerance", -0.1), ("brake_decel_mps2", math.inf),
      ("ground_time_s", -1.0), ("rejoin_hold_s", math.nan)],
 )
 def test_bad_parameters_are_refused_by_name(field, value):
@@ -23,7 +23,7 @@ def test_bad_parameters_are_refused_by_name(field, value):
 
 
 def test_zero_is_allowed_for_durations_and_heights():
-    config = FsmConfig(ground_time_s=0.0, descent_start_height_m=0.0, rejoin_hold_s=0.0)
+    config = FsmConfig(ground_time_s=0.0, descent_lead_m=0.0, rejoin_hold_s=0.0)
     assert config.ground_time_s == 0.0
 
 

@@ -8,7 +8,17 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from smoothflight.fsm.curve import Q0, Q4, advance_distance, advance_packed, advance_u, make_curve, position
+from smoothflight.fsm.curve import (
+    Q0,
+    Q4,
+    advance_distance,
+    advance_packed,
+    advance_u,
+    enter_packed,
+    make_curve,
+    position,
+    time_to_end,
+)
 from smoothflight.mission import V_EPSILON
 from smoothflight.trajectory.length import adaptive_lengths
 from smoothflight.trajectory.segment import Segment, SegmentKind, point, speed_norm
@@ -95,24 +105,49 @@ def test_the_tick_advance_is_the_distance_step_then_the_arc_length_solve():
     """``advance_packed`` returns l₁ = advance_distance and u₁ = advance_u(l₁ − l₀), the same numbers."""
     c = make_curve(segment((1.0, -2.0, 3.0, 0.5), (-0.5, 1.5, 2.0, 1.0), v=(0.0, 0.0, 1.0, 0.5), length=4.0))
     for l0, u0 in ((0.0, 0.0), (1.2, 0.3), (2.9, 0.71)):
-        l1, u1 = advance_packed(c.packed, l0, u0, 0.7, TS)
+        l1, u1 = advance_packed(c.packed, l0, u0, TS)
         assert l1 == advance_distance(c, l0, TS)
         assert u1 == advance_u(c, u0, l1 - l0)
 
 
-@pytest.mark.parametrize(
-    ("l0", "v0", "ends"),
-    [
-        (9.95, 3.0, True),  # the last sample's 3 m/s would carry past l_i, the step (9.99) not
-        (9.95, 2.0, False),
-        (9.97, 0.0, True),  # the step itself reaches l_i (10.01)
-    ],
-)
-def test_the_tick_advance_reports_the_segments_end_as_nan(l0, v0, ends):
-    """§6.4's end test at a constant 2 m/s on a 10 m line: l₀ + T_s v₀ ≥ l_i or l₁ ≥ l_i."""
+@pytest.mark.parametrize(("l0", "ends"), [(9.95, False), (9.96, True), (9.97, True)])
+def test_the_tick_advance_reports_the_segments_end_as_nan(l0, ends):
+    """The end test at a constant 2 m/s on a 10 m line: the tick's step (0.04 m) reaches l_i."""
     c = make_curve(segment((0.0, 0.0, 10.0, 0.0), (0.0, 0.0, 0.0, 0.0), v=(0.0, 0.0, 0.0, 2.0), length=10.0))
-    l1, u1 = advance_packed(c.packed, l0, l0 / 10.0, v0, TS)
+    l1, u1 = advance_packed(c.packed, l0, l0 / 10.0, TS)
     assert l1 == pytest.approx(l0 + TS * 2.0, rel=1e-15)
     assert math.isnan(u1) is ends
     if not ends:
         assert u1 == pytest.approx(l1 / 10.0, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("v", "exact"),
+    [
+        # constant 2 m/s: τ = (l_i − l₀) / 2
+        ((0.0, 0.0, 0.0, 2.0), lambda l0: (10.0 - l0) / 2.0),
+        # ramp 1 → 3 m/s over 10 m, p_v = 1 + 0.2 s: s(τ) solves ds/dτ = p_v, τ = ln(p_v(l_i)/p_v(l₀)) / 0.2
+        ((0.0, 0.0, 2.0, 1.0), lambda l0: math.log(3.0 / (1.0 + 0.2 * l0)) / 0.2),
+        # cubic 1 + σ³ (σ = s/10): τ = ∫ ds / p_v, by quad
+        ((1.0, 0.0, 0.0, 1.0), lambda l0: quad(lambda s: 1.0 / (1.0 + (s / 10.0) ** 3), l0, 10.0)[0]),
+    ],
+)
+@pytest.mark.parametrize("l0", [9.965, 9.975, 9.999])
+def test_the_time_to_the_end_within_a_tick_is_the_closed_form(v, exact, l0):
+    """``time_to_end``: when in the tick from l₀ the segment's end is reached, against ∫ ds / p_v."""
+    c = make_curve(segment((0.0, 0.0, 10.0, 0.0), (0.0, 0.0, 0.0, 0.0), v=v, length=10.0))
+    tau = time_to_end(c.packed, l0, TS)
+    assert 0.0 <= tau <= TS
+    assert tau == pytest.approx(exact(l0), rel=1e-9, abs=1e-13)
+
+
+def test_a_segment_entered_with_a_carry_starts_where_that_time_takes_it():
+    """``enter_packed``: after ``carry`` s from l = 0 on a ramp 0.5 → 2.5 m/s over 4 m of a bent
+    curve, l is the closed form 0.5 (e^{0.5 c} − 1) / 0.5 and s(u) = l."""
+    c = make_curve(segment((1.0, -2.0, 3.0, 0.5), (-0.5, 1.5, 2.0, 1.0), v=(0.0, 0.0, 2.0, 0.5), length=4.0))
+    q = c.packed[Q4 : Q0 + 1]
+    for carry in (0.0, 0.003, 0.0199):
+        distance, u = enter_packed(c.packed, carry)
+        assert distance == pytest.approx(0.5 * math.expm1(0.5 * carry) / 0.5, rel=1e-12, abs=0.0)
+        arc = quad(lambda t: math.sqrt(float(np.polyval(q, t))), 0.0, u)[0]
+        assert arc == pytest.approx(distance, rel=1e-9, abs=1e-15)

@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 from smoothflight.fsm import FsmConfig, Mode, VehicleReport, initial_state, step
 from smoothflight.fsm.heading import wrap
 from smoothflight.fsm.render import met_report, render_plan, tick_budget
-from smoothflight.mission import V_EPSILON, Waypoint, make_mission
+from smoothflight.mission import V_EPSILON, Settings, Waypoint, make_mission
 from smoothflight.trajectory.build import build_plan
 
 TS = 0.02
@@ -76,11 +76,12 @@ def largest_velocity_step(outputs):
 
 def short_of_the_floor(out) -> bool:
     """A sinking reference closer to its floor than its gentle braking distance: it must stop at
-    the floor (``descent_start_height_m``, or the ground below it; docs/fsm.md), so its sink rate
+    the floor (the mission's ``descent_height``, or the ground below it; docs/fsm.md), so its sink rate
     may fall faster than ``brake_decel_mps2`` there."""
     if out.vz <= 0.0:
         return False
-    floor = -CONFIG.descent_start_height_m if out.z < -CONFIG.descent_start_height_m else 0.0
+    height = Settings().descent_height_m
+    floor = -height if out.z < -height else 0.0
     braking = out.vz * math.hypot(out.vx, out.vy, out.vz) / (2.0 * CONFIG.brake_decel_mps2)
     return floor - out.z < braking
 
@@ -144,8 +145,9 @@ def rendering_outputs(rendering):
 
 def test_interrupting_a_hover_rejoins_towards_the_next_waypoint_and_passes_it_smoothly():
     """Pushed east for 3 s while hovering at the top of the takeoff, the vehicle rejoins segment 1,
-    reaches waypoint 3 exactly and goes on along segment 2 at the planned 2 m/s, its velocity
-    changing across the knot by no more than the plan's own references do."""
+    passes waypoint 3 (the tick after it lies on segment 2, the rest of a tick's 2 m/s step past it)
+    and goes on at the planned 2 m/s, its velocity changing across the knot by no more than the
+    plan's own references do."""
     plan, rendering = plan_and_render()
     k = int(visit_ticks(rendering, Mode.HOVER)[0]) + 1
     state, rows = fly(plan, k, 150, (0.0, 1.0, 0.0))
@@ -155,7 +157,10 @@ def test_interrupting_a_hover_rejoins_towards_the_next_waypoint_and_passes_it_sm
     assert passed.reason == "passed waypoint 3"
     index = round(passed.t_s / TS)
     before, at = rows[index - 1][1], rows[index][1]
-    assert at[:3] == pytest.approx(plan.mission.waypoints[2].position, abs=1e-9)
+    waypoint = plan.mission.waypoints[2].position
+    assert math.dist(at[:3], waypoint) <= TS * 2.0 + 1e-9
+    # The tick's 2 m/s step runs up to the waypoint and on past it (chords of the curves: 1e-5 m).
+    assert math.dist(before[:3], waypoint) + math.dist(waypoint, at[:3]) == pytest.approx(TS * 2.0, abs=1e-5)
     assert math.hypot(*at[3:6]) == pytest.approx(2.0, rel=1e-9)
     natural = largest_velocity_step(rendering_outputs(rendering))
     assert math.dist(before[3:6], at[3:6]) <= natural

@@ -11,7 +11,7 @@ from hypothesis import HealthCheck, given, settings
 
 from smoothflight.formats import load_mission
 from smoothflight.fsm import FsmConfig, Mode
-from smoothflight.fsm.render import render_plan, visits
+from smoothflight.fsm.render import render_plan, segment_times, visits
 from smoothflight.trajectory.build import build_plan
 from smoothflight.trajectory.render import RenderMode, plan_arrays, scheduled_speeds
 from smoothflight.trajectory.segment import SegmentKind, scheduled_speed
@@ -44,13 +44,29 @@ def check_invariants(rendering):
     step = np.diff(position, axis=0)
     assert np.all(np.einsum("ij,ij->i", step, velocity[1:]) >= -1e-12)
 
-    # Waypoints are reached in order: i never decreases or skips, and the first tick of each
-    # waypoint's index sits exactly on it (a hover, a knot at u = 0, or End).
+    # Waypoints are reached in order: i never decreases or skips. The first tick of each waypoint's
+    # index sits on it (a hover, or End at speed) or, at a knot flown through, the rest of a tick's
+    # step past it along the next segment (the tick in which it was passed is carried over).
     assert np.all(np.diff(i) >= 0) and np.all(np.diff(i) <= 1)
     assert i[-1] == plan.n
     for w in range(1, plan.n + 1):
         first = np.flatnonzero(i == w)[0]
-        assert position[first] == pytest.approx(mission.waypoints[w].position, abs=1e-9)
+        if modes[first] in SEGMENT_MODES:
+            peak = max(abs(c) for c in plan.segments[w].v) * 4.0
+            assert dist[first] <= TS * peak + 1e-9
+            assert math.dist(position[first], mission.waypoints[w].position) <= dist[first] + 1e-9
+        else:
+            assert position[first] == pytest.approx(mission.waypoints[w].position, abs=1e-9)
+
+    # No time is lost at the waypoints: waypoint w is first shown in the tick after the plan's time
+    # to reach it (Eq. 4 times and hovers from the takeoff's start), however many came before.
+    takeoff = np.flatnonzero(modes == Mode.TAKEOFF)[0]
+    planned = rendering.t[takeoff]
+    last_airborne = plan.n - 1 if mission.lands else plan.n
+    for w in range(1, last_airborne + 1):
+        planned += plan.segments[w - 1].time + (plan.hover_times[w - 1] if w > 1 else 0.0)
+        first = np.flatnonzero(i == w)[0]
+        assert -1e-6 <= rendering.t[first] - planned <= TS + 1e-6, (w, rendering.t[first] - planned)
 
     # Each hover lasts t_hi within one T_s; each takeoff and flight segment lasts its Eq. 4 time
     # t_i within one T_s.
@@ -59,7 +75,7 @@ def check_invariants(rendering):
     for run, start in zip(runs, starts, strict=True):
         if run.mode is Mode.HOVER:
             t_hi = plan.hover_times[i[start]]
-            assert t_hi - 1e-9 <= run.duration_s <= t_hi + TS + 1e-9
+            assert t_hi - TS - 1e-9 <= run.duration_s <= t_hi + TS + 1e-9
     entries = np.flatnonzero(np.diff(i) == 1) + 1
     for begin, end in zip(np.concatenate([[np.flatnonzero(modes == Mode.TAKEOFF)[0]], entries[:-1]]), entries,
                           strict=True):
@@ -200,3 +216,45 @@ def test_arc_length_rendering_stays_exact_across_a_vanishing_tangent():
             assert arc == pytest.approx(dist[k + 1] - dist[k], rel=1e-6, abs=1e-12)
         assert arc_length(segment, 0.0, u[rows[-1]]) == pytest.approx(dist[rows[-1]], abs=1e-9)
     check_invariants(rendering)
+
+
+
+def _flight_time(rendering) -> float:
+    """From Takeoff's first tick to touchdown's (the first tick on the ground after the takeoff),
+    or to End's for a mission that does not land."""
+    modes, t = rendering.mode, rendering.t
+    takeoff = np.flatnonzero(modes == Mode.TAKEOFF)[0]
+    if rendering.plan.mission.lands:
+        landing = np.flatnonzero(modes == Mode.WP_LAND)[0]
+        end = landing + np.flatnonzero(rendering.position[landing:, 2] >= 0.0)[0]
+    else:
+        end = np.flatnonzero(modes == Mode.END)[0]
+    return float(t[end] - t[takeoff])
+
+
+@settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(mission=missions(max_flight_waypoints=120), plan_options=options)
+def test_the_rendered_total_is_the_plans_within_a_tick_for_any_number_of_segments(mission, plan_options):
+    """The tick in which a waypoint is reached is carried into the next state, so the rendered
+    total is the plan's (Eq. 4 + hovers + the landing as flown) within one T_s, not one per segment."""
+    plan = build_plan(mission, plan_options)
+    rendering = render_plan(plan)
+    assert -TS - 1e-6 <= _flight_time(rendering) - plan.total_time_s <= TS + 1e-6
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
+def test_plan_json_times_are_the_rendered_times(path, capsys):
+    """``plan --json``'s segment times are ``render``'s within one T_s each (the landing
+    included: WP_land to the descent height, then Descent), and its total within 1 s."""
+    import json
+
+    from smoothflight.cli.main import main
+
+    assert main(["plan", str(path), "--json"]) == 0
+    planned = json.loads(capsys.readouterr().out)
+    rendering = render_plan(build_plan(load_mission(path)))
+    rendered = segment_times(rendering)
+    for segment, time in zip(planned["segments"], rendered, strict=True):
+        assert abs(time - segment["time_s"]) <= TS + 1e-9, (segment["index"], time, segment["time_s"])
+    assert abs(_flight_time(rendering) - planned["total_time_s"]) <= 1.0
+

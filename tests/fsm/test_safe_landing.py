@@ -6,6 +6,7 @@ from __future__ import annotations
 import pytest
 
 from smoothflight.fsm import FsmConfig, FsmConfigError, Mode, step
+from smoothflight.mission import Settings
 from tests.fsm.builders import at, line_plan, report
 
 TS = 0.02
@@ -38,7 +39,7 @@ def test_a_safe_landing_holds_its_time_before_the_descent():
         ticks += 1
     assert ticks == round(config.safe_hold_s / TS)
     assert state.events[-1].reason == f"safe landing: held {config.safe_hold_s:g} s"
-    assert state.mode is Mode.DESCENT and out.vz == pytest.approx(config.descent_ramp_mps2 * TS)
+    assert state.mode is Mode.DESCENT and out.vz == pytest.approx(Settings().descent_ramp_mps2 * TS)
 
 
 def test_a_vehicle_that_cannot_hold_its_position_descends_as_soon_as_its_reference_has_stopped():
@@ -47,7 +48,7 @@ def test_a_vehicle_that_cannot_hold_its_position_descends_as_soon_as_its_referen
     state, out = step(state, report(state, safe_landing=REASON, cannot_hold=True))
     assert state.mode is Mode.DESCENT and "cannot hold its position, no hold" in state.events[-1].reason
     assert (out.x, out.y, out.vx, out.vy) == (12.0, 0.0, 0.0, 0.0)
-    assert out.vz == pytest.approx(config.descent_ramp_mps2 * TS)
+    assert out.vz == pytest.approx(Settings().descent_ramp_mps2 * TS)
     # Moving at the command, the reference brakes to a stop first (1 m/s at 1 m/s²: 1 s).
     state = commanded(True, vx=1.0)
     ticks = 0

@@ -210,7 +210,8 @@ def test_wp_follow_end_at_a_zero_speed_waypoint_is_hover_even_at_the_last_one():
 
 def test_wp_land_descends_until_the_descent_height_then_descent():
     plan = line_plan(stop_at_end=True, land=True)
-    config = FsmConfig(render=RenderMode.PAPER, descent_start_height_m=1.0)
+    config = FsmConfig(render=RenderMode.PAPER)
+    assert plan.mission.settings.descent_height_m == 1.0
     state = at(plan, Mode.WP_LAND, config, i=3, l=5.0, u=0.5, v=0.5, x=20.0, z=-5.0)
     new, out = step(state, report(state))
     assert new.mode is Mode.WP_LAND and out.vz == pytest.approx(0.5)
@@ -238,7 +239,8 @@ def test_wp_land_touchdown_ends_where_the_vehicle_sits():
 
 def test_descent_ramps_its_sink_rate_until_touchdown():
     plan = line_plan(stop_at_end=True, land=True)
-    config = FsmConfig(descent_speed_mps=0.3, descent_ramp_mps2=0.5)
+    config = FsmConfig()
+    assert (plan.mission.settings.descent_speed_mps, plan.mission.settings.descent_ramp_mps2) == (0.3, 0.5)
     state = at(plan, Mode.DESCENT, config, i=3, v=0.05, x=20.0, z=-0.8)
     new, out = step(state, report(state))
     assert new.mode is Mode.DESCENT and out.vz == pytest.approx(0.05 + 0.5 * TS)
@@ -301,11 +303,11 @@ def test_leaving_pilot_assist_in_the_air_holds_the_vehicle_then_brakes_to_a_stop
 @pytest.mark.parametrize(("height", "sink"), [(3.0, 5.0), (1.5, 2.0), (0.6, 3.0), (10.0, 6.0), (10.0, 1.0)])
 def test_braking_a_fast_descent_stops_the_reference_above_the_ground(height, sink):
     """Braking 5 m/s of sink at 1 m/s² takes 12.5 m: from 3 m up the gentle brake would carry the
-    reference 9.5 m into the ground. It stops at ``descent_start_height_m`` instead (or, below
+    reference 9.5 m into the ground. It stops at the mission's ``descent_height`` instead (or, below
     that height, above the ground), slowing no harder than v_z² / (2 room) requires."""
     plan = line_plan()
     config = FsmConfig(brake_decel_mps2=1.0)
-    floor = config.descent_start_height_m
+    floor = plan.mission.settings.descent_height_m
     state = at(plan, Mode.PILOT_ASSIST, config, i=2, x=12.0, z=-height, vx=1.0, vz=sink)
     new, out = step(state, report(state, x=12.0, z=-height, vx=1.0, vz=sink))
     assert new.mode is Mode.HOVER

@@ -25,6 +25,7 @@ from smoothflight.experiments.scenarios import Scenario
 from smoothflight.experiments.table import metrics_csv_text
 from smoothflight.formats import load_mission
 from smoothflight.fsm import FsmConfig, Mode
+from smoothflight.mission import Settings
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
 from smoothflight.sensors import load_sensor_params
@@ -192,12 +193,12 @@ def test_descent_is_entered_on_the_sonar_height_not_on_the_estimated_altitude():
     tick = round(event.t_s / FsmConfig().ts_s) - 1  # the report of tick k decides the transition at t_(k+1)
     landing = np.flatnonzero(log["m0"] == int(Mode.WP_LAND))
     sonar = log["height_agl"]
-    below = landing[sonar[landing] <= FsmConfig().descent_start_height_m]
+    below = landing[sonar[landing] <= Settings().descent_height_m]
     assert below[0] == tick
     assert event.reason == f"height {sonar[tick]:.2f} m"
     offset = log.meta[REFERENCE_OFFSET_KEY]
     estimated = -(log["z_hat"] + offset)
-    below_estimate = landing[estimated[landing] <= FsmConfig().descent_start_height_m]
+    below_estimate = landing[estimated[landing] <= Settings().descent_height_m]
     assert below_estimate[0] != tick
     # The sonar height is the skids' true height within its noise (σ 0.02 m) and a 0.1 s hold.
     true_height = -(log["z"] + offset)

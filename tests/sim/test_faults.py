@@ -19,7 +19,7 @@ import yaml
 from smoothflight.control.gains import load_config
 from smoothflight.control.manual import Sticks
 from smoothflight.fsm import FsmConfig, Mode
-from smoothflight.mission import mission_from_mapping
+from smoothflight.mission import Settings, mission_from_mapping
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
 from smoothflight.plant.gusts import Gust, GustShape, gust_series
@@ -344,7 +344,7 @@ def test_a_stuck_collective_lands_softly_on_rotor_speed():
     omega_nom = prm.load_params().mr_nominal_speed_rad_s
     descent = log["m0"] == Mode.DESCENT
     fast = descent & (log["vz_fsm"] == SimSettings().fsm.safe_descent_speed_mps)
-    slow = descent & (log["vz_fsm"] == SimSettings().fsm.descent_speed_mps)
+    slow = descent & (log["vz_fsm"] == Settings().descent_speed_mps)
     assert fast.any() and slow.any()
     assert np.median(log["Omega"][fast]) < np.median(log["Omega"][slow]) < omega_nom
     assert log["Omega"][fast].max() < 0.97 * omega_nom

@@ -6,6 +6,8 @@ import argparse
 import io
 from typing import IO
 
+import numpy as np
+
 from smoothflight.atomic import atomic_save, atomic_write_text
 from smoothflight.cli.mission_args import add_mission_arguments, load_for_flight
 from smoothflight.cli.smoothing_args import (
@@ -16,7 +18,7 @@ from smoothflight.cli.smoothing_args import (
 )
 from smoothflight.cli.values import bounded_float
 from smoothflight.fsm import FsmConfig, Mode
-from smoothflight.fsm.render import COLUMNS, Rendering, flight_time_s, render_plan, visits
+from smoothflight.fsm.render import COLUMNS, Rendering, flight_time_s, render_plan, segment_times, visits
 from smoothflight.trajectory.build import build_plan
 
 TS_RANGE_S = (1e-4, 1.0)
@@ -99,39 +101,22 @@ def summary(rendering: Rendering) -> str:
         lines.append(f"{visit.mode.label:<13}{visit.start_s:>11.2f}{visit.duration_s:>11.2f}")
     x, y, z = (value + 0.0 for value in rendering.position[-1].tolist())
     last = tuple(value + 0.0 for value in mission.waypoints[-1].position)
-    lines += [
+    lines.append(
         f"total time {rendering.duration_s:.2f} s (Off to End at rest), "
         f"flight {flight_time_s(rendering):.2f} s (Takeoff to End); "
-        f"plan's predicted time {plan.total_time_s:.2f} s (Eq. 4 + hovers)",
-    ]
-    landing = landing_split(rendering)
-    if landing is not None:
-        rendered_air, rendered_land, planned_land = landing
-        planned_air = plan.total_time_s - planned_land
-        lines.append(
-            f"before the landing: rendered {rendered_air:.2f} s, plan {planned_air:.2f} s; "
-            f"landing: WP_land + Descent {rendered_land:.2f} s, plan's landing segment {planned_land:.2f} s "
-            "(Descent sinks at the FSM's own rate)"
-        )
+        f"plan's predicted time {plan.total_time_s:.2f} s (Eq. 4 + hovers, the landing as flown)"
+    )
+    differences = segment_times(rendering) - np.array([segment.time for segment in plan.segments])
+    worst = int(np.argmax(np.abs(differences)))
+    lines.append(
+        f"segments rendered − planned: largest {differences[worst]:+.3f} s (segment {worst + 1}), "
+        f"sum {differences.sum():+.3f} s over {plan.n} segments"
+    )
     lines.append(
         f"final position ({x:.3f}, {y:.3f}, {z:.3f}) m NED, "
         f"last waypoint ({last[0]:g}, {last[1]:g}, {last[2]:g})"
     )
     return "\n".join(lines)
-
-
-def landing_split(rendering: Rendering) -> tuple[float, float, float] | None:
-    """(Takeoff → WP_land, WP_land → End, the plan's landing segment time), or None without a landing."""
-    import numpy as np
-
-    plan = rendering.plan
-    if not plan.mission.lands:
-        return None
-    t, modes = rendering.t, rendering.mode
-    takeoff = t[np.flatnonzero(modes == Mode.TAKEOFF)[0]]
-    land = t[np.flatnonzero(modes == Mode.WP_LAND)[0]]
-    end = t[np.flatnonzero(modes == Mode.END)[0]]
-    return float(land - takeoff), float(end - land), plan.segments[-1].time
 
 
 def write_plot(rendering: Rendering, handle: IO) -> None:
@@ -141,7 +126,6 @@ def write_plot(rendering: Rendering, handle: IO) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import numpy as np
     from matplotlib.lines import Line2D
 
     t = rendering.t

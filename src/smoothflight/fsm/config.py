@@ -29,12 +29,6 @@ class FsmConfig:
     """Runup is done when |Ω/Ω_nominal − 1| ≤ this."""
     yaw_rate_limit_rad_s: float = math.radians(45.0)
     """The heading reference turns at most this fast (PX4's MPC_YAWRAUTO_MAX default)."""
-    descent_start_height_m: float = 1.0
-    """WP_land hands over to Descent at this height above ground."""
-    descent_speed_mps: float = 0.3
-    """The final descent's sink rate, held until touchdown is reported."""
-    descent_ramp_mps2: float = 0.5
-    """How fast Descent changes its sink rate from the WP_land speed to ``descent_speed_mps``."""
     brake_decel_mps2: float = 1.0
     """Deceleration of the speed reference when the vehicle must stop without a planned stop:
     the hold after Pilot_assist and the End of a mission whose last waypoint has speed."""
@@ -45,7 +39,9 @@ class FsmConfig:
     safe_hold_s: float = 2.0
     """Hover time, once stopped, after a safe-landing command before the descent starts."""
     safe_descent_speed_mps: float = 1.0
-    """A safe landing's sink rate until it slows to ``descent_speed_mps`` for the last metre."""
+    """A safe landing's sink rate until it slows to the mission's ``descent_speed`` for the last
+    ``descent_height`` (the landing's own settings, ``mission.Settings``: the plan times the
+    landing with them)."""
     descent_lead_m: float = 0.1
     """Descent's reference stays at most this far below the vehicle (fault-free it leads by less
     than 0.03 m, 0.042 m on the EKF's estimate): a vehicle held up by an updraft is asked to sink at
@@ -54,14 +50,14 @@ class FsmConfig:
     def __post_init__(self) -> None:
         object.__setattr__(self, "render", RenderMode(self.render))
         for name in (
-            "ts_s", "runup_timeout_s", "rotor_tolerance", "yaw_rate_limit_rad_s", "descent_speed_mps",
-            "descent_ramp_mps2", "brake_decel_mps2", "rejoin_accel_mps2", "safe_descent_speed_mps",
+            "ts_s", "runup_timeout_s", "rotor_tolerance", "yaw_rate_limit_rad_s", "brake_decel_mps2",
+            "rejoin_accel_mps2", "safe_descent_speed_mps",
         ):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):
                 raise FsmConfigError(f"FsmConfig: {name} must be finite and positive, got {value}")
         for name in (
-            "ground_time_s", "descent_start_height_m", "rejoin_hold_s", "safe_hold_s", "descent_lead_m",
+            "ground_time_s", "rejoin_hold_s", "safe_hold_s", "descent_lead_m",
         ):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):

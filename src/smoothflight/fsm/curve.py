@@ -220,19 +220,55 @@ def _distance(k, l, ts):  # noqa: E741 - Γ's l
     return l + ts * (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0
 
 
-@njit("UniTuple(float64, 2)(float64[::1], float64, float64, float64, float64)", cache=True)
-def advance_packed(k, l0, u0, v0, ts):
+@njit("UniTuple(float64, 2)(float64[::1], float64, float64, float64)", cache=True)
+def advance_packed(k, l0, u0, ts):
     """One tick of the exact arc-length render (§6.2, §6.4) on the packed curve ``k``: l₁ by
     :func:`advance_distance` and u₁ by :func:`advance_u` of the step l₁ − l₀.
 
-    u₁ is NaN when the segment ends in this tick, by the end test l₀ + T_s v₀ ≥ l_i (v₀ the speed
-    of the last sample) or l₁ ≥ l_i: there is no u on this curve to go to.
+    u₁ is NaN when the segment ends in this tick, l₁ ≥ l_i (§6.4's end test u ≥ 1 − T_s v / l_i
+    made exact: the distance the tick covers reaches the end): there is no u on this curve to go to.
     """
     l1 = _distance(k, l0, ts)
-    length = k[LENGTH]
-    if l0 + ts * v0 >= length or l1 >= length:
+    if l1 >= k[LENGTH]:
         return l1, math.nan
     return l1, _advance_u(k, u0, l1 - l0)
+
+
+@njit("float64(float64[::1], float64, float64)", cache=True)
+def time_to_end(k, l0, ts):
+    """τ ∈ [0, T_s] at which the tick's advance from l₀ reaches l_i (the tick ends the segment):
+    the closed form of a linear p_v, else Newton on the Runge-Kutta step's length (dl/dτ = p_v)."""
+    length = k[LENGTH]
+    va, vb, vc, vd = k[VA], k[VB], k[VC], k[VD]
+    inv = 1.0 / length
+    s = l0 * inv
+    k1 = ((va * s + vb) * s + vc) * s + vd
+    rate = k[RAMP_RATE]
+    remaining = length - l0
+    if remaining <= 0.0:
+        return 0.0
+    if rate == rate and k1 >= V_EPSILON:
+        # l(τ) = l₀ + k₁ (e^{rate τ} − 1) / rate, solved for l(τ) = l_i.
+        tau = math.log1p(rate * remaining / k1) / rate if rate != 0.0 else remaining / k1
+    else:
+        end_speed = va + vb + vc + vd
+        end_speed = end_speed if end_speed > V_EPSILON else V_EPSILON
+        tau = ts * remaining / (_distance(k, l0, ts) - l0)
+        for _ in range(4):
+            tau -= (_distance(k, l0, tau) - length) / end_speed
+    return min(max(tau, 0.0), ts)
+
+
+@njit("UniTuple(float64, 2)(float64[::1], float64)", cache=True)
+def enter_packed(k, carry):
+    """(l, u) a segment entered ``carry`` seconds before the tick has reached at the tick: the
+    advance of :func:`advance_packed` over that part of a tick, from l = 0. Capped just short of
+    l_i when the segment is shorter than that (the next tick then ends it)."""
+    l1 = _distance(k, 0.0, carry)
+    length = k[LENGTH]
+    if l1 >= length:
+        l1 = length * (1.0 - 1e-12)
+    return l1, _advance_u(k, 0.0, l1)
 
 
 def advance_u(c: Curve, u0: float, ds: float) -> float:

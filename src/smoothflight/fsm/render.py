@@ -61,38 +61,60 @@ def met_report(outputs: Outputs, m_a: int = 1) -> VehicleReport:
 
 def tick_budget(plan: Plan, config: FsmConfig) -> int:
     """Ticks a render may take: twice every predicted and configured duration, plus slack."""
-    descent = config.descent_start_height_m / config.descent_speed_mps
+    landing = plan.mission.settings
+    descent = landing.descent_height_m / landing.descent_speed_mps
     braking = plan.mission.settings.max_speed_mps / config.brake_decel_mps2
     seconds = plan.total_time_s + config.ground_time_s + config.runup_timeout_s + descent + braking
     return int(2.0 * seconds / config.ts_s) + 100 * (plan.n + 2)
 
 
+def expected_ticks(plan: Plan, config: FsmConfig) -> int:
+    """Ticks a render of ``plan`` takes: Off, Ground, Runup, the predicted time, End (and a margin
+    for the end of a mission flown at speed, which brakes at the last waypoint)."""
+    braking = plan.mission.settings.max_speed_mps / config.brake_decel_mps2
+    seconds = config.ground_time_s + plan.total_time_s + braking
+    return int(seconds / config.ts_s) + 2 * plan.n + 16
+
+
 def render_plan(plan: Plan, config: FsmConfig | None = None) -> Rendering:
-    """Run the machine from Off until End has stopped, recording every tick."""
+    """Run the machine from Off until End has stopped, recording every tick.
+
+    The rows go into one preallocated table of a float per column per tick, sized from the plan's
+    predicted time (the render's own time to within a tick per segment) and doubled should it fill:
+    the memory is what is kept, not a Python tuple per tick.
+    """
     config = config or FsmConfig()
     state = initial_state(plan, config)
-    rows = [_row(state)]
+    table = np.empty((expected_ticks(plan, config), len(_ROW_FIELDS)))
+    table[0] = _row(state)
+    count = 1
     outputs = state.outputs
     budget = tick_budget(plan, config)
     while not (state.mode is Mode.END and outputs.vx == outputs.vy == outputs.vz == 0.0):
         if state.k >= budget:
             raise RenderError(f"{plan.mission.source}: render: End not reached within {budget} ticks")
         state, outputs = step(state, met_report(outputs))
-        rows.append(_row(state))
-    table = np.array(rows, dtype=float)
+        if count == table.shape[0]:
+            table = np.concatenate([table, np.empty_like(table)])
+        table[count] = _row(state)
+        count += 1
+    table = table[:count]
     return Rendering(
         plan=plan,
         config=config,
         t=table[:, 0],
-        mode=table[:, 1].astype(int),
+        mode=table[:, 1].astype(np.int8),
         position=table[:, 2:5],
         velocity=table[:, 5:8],
         psi=table[:, 8],
-        i=table[:, 9].astype(int),
+        i=table[:, 9].astype(np.int64),
         u=table[:, 10],
         l=table[:, 11],
         events=state.events,
     )
+
+
+_ROW_FIELDS = ("t", "mode", "x", "y", "z", "vx", "vy", "vz", "psi", "i", "u", "l")
 
 
 def _row(state: FsmState) -> tuple[float, ...]:
@@ -129,3 +151,24 @@ def flight_time_s(rendering: Rendering) -> float:
     takeoff = np.flatnonzero(rendering.mode == Mode.TAKEOFF)
     end = np.flatnonzero(rendering.mode == Mode.END)
     return float(rendering.t[end[0]] - rendering.t[takeoff[0]])
+
+
+_SEGMENT_MODES = (Mode.TAKEOFF, Mode.WP_FOLLOW, Mode.WP_LAND)
+
+
+def segment_times(rendering: Rendering) -> np.ndarray:
+    """Rendered time of each plan segment, what the plan's ``Segment.time`` predicts: from its
+    first tick to the first tick of the next waypoint's index; the landing to the first tick on
+    the ground (touchdown is reported from it; End follows a tick later)."""
+    t, i, modes = rendering.t, rendering.i, rendering.mode
+    plan = rendering.plan
+    times = np.empty(plan.n)
+    for j in range(plan.n):
+        start = np.flatnonzero((i == j) & np.isin(modes, _SEGMENT_MODES))[0]
+        if j == plan.n - 1 and plan.mission.lands:
+            end = start + np.flatnonzero(rendering.position[start:, 2] >= GROUND_Z_M)[0]
+        else:
+            end = np.flatnonzero(i == j + 1)[0]
+        times[j] = t[end] - t[start]
+    return times
+

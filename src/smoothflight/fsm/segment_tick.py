@@ -82,15 +82,16 @@ def segment_tick(k, l0, u0, v0, x0, y0, z0, psi0, ts, exact, follow, yaw_step):
     sample's speed v₀, position and heading: (l, u, v, x, y, z, v_x, v_y, v_z, ψ) of the new sample.
 
     ``exact`` (ARC_LENGTH): l advances by the exact distance of one T_s at p_v and u solves
-    s(u) = l; the output speed is p_v at the new l. Otherwise (PAPER): l ← l + T_s p_vi(u),
-    u = l / l_i and the speed is p_vi(u) at the old u, as λ(WP_follow) writes it. u is NaN when
-    the end test holds (§6.4: the waypoint is reached; the other numbers are then meaningless).
+    s(u) = l; the output speed is p_v at the new l; the end test is l ≥ l_i. Otherwise (PAPER):
+    l ← l + T_s p_vi(u), u = l / l_i and the speed is p_vi(u) at the old u, as λ(WP_follow) writes
+    it, and the end test is §6.4's l₀ + T_s v₀ ≥ l_i or l ≥ l_i. u is NaN when the end test holds
+    (the waypoint is reached; l is then the tick's full advance, the other numbers meaningless).
     ``follow``: the state is WP_follow, which turns the heading.
     """
     length = k[LENGTH]
     va, vb, vc, vd = k[VA], k[VB], k[VC], k[VD]
     if exact:
-        l1, u = advance_packed(k, l0, u0, v0, ts)
+        l1, u = advance_packed(k, l0, u0, ts)
         if u != u:
             return l1, u, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
         sigma = l1 / length

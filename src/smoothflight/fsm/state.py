@@ -38,6 +38,11 @@ class Machine:
     exact: bool
     yaw_step: float
     brake_step: float
+    descent_height: float
+    """The mission's ``descent_height``: WP_land → Descent; braked sinking stops there."""
+    descent_speed: float
+    """The mission's ``descent_speed``: Descent's sink rate."""
+    descent_ramp: float
     descent_step: float
 
 
@@ -56,7 +61,10 @@ def make_machine(plan: Plan, config: FsmConfig) -> Machine:
         exact=config.render is RenderMode.ARC_LENGTH,
         yaw_step=config.yaw_rate_limit_rad_s * config.ts_s,
         brake_step=config.brake_decel_mps2 * config.ts_s,
-        descent_step=config.descent_ramp_mps2 * config.ts_s,
+        descent_height=plan.mission.settings.descent_height_m,
+        descent_speed=plan.mission.settings.descent_speed_mps,
+        descent_ramp=plan.mission.settings.descent_ramp_mps2,
+        descent_step=plan.mission.settings.descent_ramp_mps2 * config.ts_s,
     )
 
 
@@ -92,6 +100,10 @@ class FsmState(NamedTuple):
     """A runup timed out: Ground holds until the pilot cycles m_a. In Hover and Descent: a
     safe-landing command, so the hover ends in Descent, which sinks at the safe landing's rate."""
     events: tuple[Event, ...]
+    carry: float
+    """Seconds the current state had already run at its first tick: the part of that tick left
+    after the previous state ended (a waypoint is reached between ticks). A segment entered with a
+    carry starts where that time has taken it along, a hover's t_hi counts it (§6.3, §6.4)."""
 
     @property
     def t_s(self) -> float:
@@ -115,5 +127,5 @@ def initial_state(plan: Plan, config: FsmConfig | None = None) -> FsmState:
     x, y, z = machine.waypoints[0]
     return FsmState(
         machine, Mode.OFF, 0, 0, 0.0, 1, 0.0, 0.0, x, y, z, 0.0, 0.0, 0.0, machine.psi0,
-        machine.curves[0], False, False, (),
+        machine.curves[0], False, False, (), 0.0,
     )

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 
-from smoothflight.fsm.curve import Curve, make_curve, position, speed, tangent
+from smoothflight.fsm.curve import Curve, enter_packed, make_curve, position, speed, tangent, time_to_end
 from smoothflight.fsm.heading import wrap
 from smoothflight.fsm.modes import Mode
 from smoothflight.fsm.rejoin import rejoin_segment
@@ -25,6 +25,9 @@ _new = tuple.__new__
 
 _segment_tick = entry(segment_tick)
 """Called without numba's type dispatch (``smoothflight.native``): ≈ 0.5 µs of the tick."""
+
+_time_to_end = entry(time_to_end)
+_enter_packed = entry(enter_packed)
 
 _CODES = tuple(int(mode) for mode in Mode)
 """m₀ of each mode as a plain int."""
@@ -76,12 +79,12 @@ def _emit(state: FsmState) -> tuple[FsmState, Outputs]:
 
 def _held(state: FsmState, mode: Mode, ticks: int, events: tuple) -> tuple[FsmState, Outputs]:
     """A state whose outputs do not change (Ground, Runup, a stopped Hover or End)."""
-    (machine, _, k, i, distance, _, u, v, x, y, z, vx, vy, vz, psi, curve, rejoin, aborted, _) = state
+    (machine, _, k, i, distance, _, u, v, x, y, z, vx, vy, vz, psi, curve, rejoin, aborted, _, carry) = state
     new = _new(
         FsmState,
         (
             machine, mode, k + 1, i, distance, ticks, u, v, x, y, z, vx, vy, vz, psi, curve, rejoin, aborted,
-            events,
+            events, carry,
         ),
     )
     return new, _new(Outputs, (x, y, z, vx, vy, vz, psi, _CODES[mode]))
@@ -132,18 +135,28 @@ def _start_takeoff(state: FsmState, reason: str) -> tuple[FsmState, Outputs]:
 
 
 def _enter_segment(
-    state: FsmState, mode: Mode, i: int, curve: Curve, events: tuple
+    state: FsmState, mode: Mode, i: int, curve: Curve, events: tuple, carry: float = 0.0
 ) -> tuple[FsmState, Outputs]:
-    """Enter Takeoff, WP_follow or WP_land at u = 0 of ``curve``: λ gives p_xi(0) at p_vi(0)."""
+    """Enter Takeoff, WP_follow or WP_land on ``curve``, which began ``carry`` seconds before this
+    tick (the rest of the tick in which the previous state ended): λ gives p_xi(u) at p_vi where
+    that part of a tick has taken it, p_xi(0) at p_vi(0) for carry 0."""
     machine = state.machine
-    v = speed(curve, 0.0)
-    x, y, z = position(curve, 0.0)
-    tx, ty, tz = tangent(curve, 0.0)
+    if carry > 0.0:
+        if machine.exact:
+            l, u = _enter_packed(curve.packed, carry)  # noqa: E741 - Γ's l
+        else:
+            l = min(carry * speed(curve, 0.0), curve.length * (1.0 - 1e-12))  # noqa: E741 - Γ's l
+            u = l / curve.length
+    else:
+        l = u = 0.0  # noqa: E741 - Γ's l
+    v = speed(curve, l / curve.length)
+    x, y, z = position(curve, u)
+    tx, ty, tz = tangent(curve, u)
     vx, vy, vz, psi = _velocity_heading(state, mode, x - state.x, y - state.y, z - state.z, tx, ty, tz, v)
     return _emit(
         FsmState(
-            machine, mode, state.k + 1, i, 0.0, 1, 0.0, v, x, y, z, vx, vy, vz, psi, curve, False, False,
-            events,
+            machine, mode, state.k + 1, i, l, 1, u, v, x, y, z, vx, vy, vz, psi, curve, False, False,
+            events, carry,
         )
     )
 
@@ -165,7 +178,7 @@ def _segment(state: FsmState, report: VehicleReport) -> tuple[FsmState, Outputs]
         if report.touchdown:
             return _touchdown(state, report, "touchdown reported during WP_land")
         height = report.height_agl_m if report.height_agl_m == report.height_agl_m else -report.z
-        if height <= machine.config.descent_start_height_m:
+        if height <= machine.descent_height:
             return _descend(state, state.v, 1, _logged(state, _DESCENT, f"height {height:.2f} m"))
     c = state.curve
     l1, u, v, x, y, z, vx, vy, vz, psi = _segment_tick(
@@ -173,19 +186,31 @@ def _segment(state: FsmState, report: VehicleReport) -> tuple[FsmState, Outputs]
         mode is _WP_FOLLOW, machine.yaw_step,
     )
     if u != u:
-        return _segment_end(state)
+        return _segment_end(state, _carry(state))
     new = _new(
         FsmState,
         (
             machine, mode, state.k + 1, state.i, l1, state.ticks + 1, u, v, x, y, z, vx, vy, vz, psi, c,
-            False, False, state.events,
+            False, False, state.events, state.carry,
         ),
     )
     return new, _new(Outputs, (x, y, z, vx, vy, vz, psi, _CODES[mode]))
 
 
-def _segment_end(state: FsmState) -> tuple[FsmState, Outputs]:
-    """The end test u ≥ 1 − T_s v / l_i holds (§6.4): waypoint w = i + 1 is reached.
+def _carry(state: FsmState) -> float:
+    """The part of this tick left after the segment's end is reached from ``state``'s l: the next
+    state began then, so the ticks lose no time at a waypoint (the plan's times add up)."""
+    machine = state.machine
+    ts = machine.ts
+    curve = state.curve
+    if machine.exact:
+        return ts - _time_to_end(curve.packed, state.l, ts)
+    return max(ts - (curve.length - state.l) / speed(curve, state.l / curve.length), 0.0)
+
+
+def _segment_end(state: FsmState, carry: float) -> tuple[FsmState, Outputs]:
+    """The end test u ≥ 1 − T_s v / l_i holds (§6.4): waypoint w = i + 1 is reached, ``carry``
+    seconds before this tick, which the next state has already run.
 
     - Takeoff → Hover at the top (§6.2); a landing segment that ends before touchdown → Descent;
     - a zero-speed waypoint → Hover (also the last one: it hovers, then End);
@@ -200,7 +225,7 @@ def _segment_end(state: FsmState) -> tuple[FsmState, Outputs]:
     if kind is SegmentKind.LAND:
         return _descend(state, state.v, 1, _logged(state, Mode.DESCENT, "end of the landing segment"))
     if kind is SegmentKind.TAKEOFF or machine.stops[w]:
-        return _enter_hover(state, w, _logged(state, Mode.HOVER, f"reached {label}"))
+        return _enter_hover(state, w, _logged(state, Mode.HOVER, f"reached {label}"), carry)
     if w == machine.n:
         x, y, z = machine.waypoints[w]
         tx, ty, tz = tangent(state.curve, 1.0)
@@ -210,22 +235,23 @@ def _segment_end(state: FsmState) -> tuple[FsmState, Outputs]:
         return _emit(
             FsmState(
                 machine, Mode.END, state.k + 1, w, state.l, 1, state.u, v, x, y, z, vx, vy, vz, state.psi,
-                state.curve, False, False, events,
+                state.curve, False, False, events, 0.0,
             )
         )
     events = _logged(state, Mode.WP_FOLLOW, f"passed {label}")
-    return _enter_segment(state, _SEGMENT_MODES[machine.curves[w].kind], w, machine.curves[w], events)
+    return _enter_segment(state, _SEGMENT_MODES[machine.curves[w].kind], w, machine.curves[w], events, carry)
 
 
-def _enter_hover(state: FsmState, w: int, events: tuple) -> tuple[FsmState, Outputs]:
-    """λ(Hover) = ⟨p_x(w)(0), 0, ψ, 4⟩ (§6.3): the waypoint itself, zero speed, heading kept."""
+def _enter_hover(state: FsmState, w: int, events: tuple, carry: float) -> tuple[FsmState, Outputs]:
+    """λ(Hover) = ⟨p_x(w)(0), 0, ψ, 4⟩ (§6.3): the waypoint itself, zero speed, heading kept; the
+    hover began ``carry`` seconds before this tick."""
     machine = state.machine
     x, y, z = machine.waypoints[w]
     curve = machine.curves[min(w, machine.n - 1)]
     return _emit(
         FsmState(
             machine, Mode.HOVER, state.k + 1, w, 0.0, 1, 0.0, 0.0, x, y, z, 0.0, 0.0, 0.0, state.psi, curve,
-            False, False, events,
+            False, False, events, carry,
         )
     )
 
@@ -233,7 +259,7 @@ def _enter_hover(state: FsmState, w: int, events: tuple) -> tuple[FsmState, Outp
 def _braked(state: FsmState) -> tuple[float, float, float, float, float, float]:
     """Position and velocity one T_s later while the speed falls at ``brake_decel_mps2``.
 
-    A sinking reference may not stop below ``descent_start_height_m`` (the ground, if it is already
+    A sinking reference may not stop below the mission's ``descent_height`` (the ground, if it is already
     lower): braking a pilot's fast descent at the gentle rate would carry it into the ground. When
     the room left is shorter than the braking distance, the sink rate alone falls at the rate that
     stops it there, v_z² / (2 room).
@@ -244,7 +270,7 @@ def _braked(state: FsmState) -> tuple[float, float, float, float, float, float]:
     scale = remaining / size if remaining > 0.0 and size > 0.0 else 0.0
     ts = state.machine.ts
     z = state.z
-    floor = -state.machine.config.descent_start_height_m
+    floor = -state.machine.descent_height
     room = (floor if z < floor else 0.0) - z
     if vz > 0.0 and vz * size > 2.0 * state.machine.config.brake_decel_mps2 * room:
         vz = max(vz - ts * vz * vz / (2.0 * room), 0.0) if room > 0.0 else 0.0
@@ -262,7 +288,7 @@ def _stopping(state: FsmState, mode: Mode, events: tuple) -> tuple[FsmState, Out
     return _emit(
         FsmState(
             state.machine, mode, state.k + 1, state.i, state.l, 1, state.u, state.v, x, y, z, vx, vy, vz,
-            state.psi, state.curve, state.rejoin, state.aborted, events,
+            state.psi, state.curve, state.rejoin, state.aborted, events, 0.0,
         )
     )
 
@@ -291,13 +317,17 @@ def _hover(state: FsmState, report: VehicleReport) -> tuple[FsmState, Outputs]:
             return _rejoin(state)
         return _held(state, _HOVER, state.ticks + 1, state.events)
     i = state.i
-    if t_h < machine.hover_times[i] - TIME_SLACK_S:
+    # t_hi counts from when the waypoint was reached, ``carry`` before the hover's first tick.
+    hover = machine.hover_times[i]
+    elapsed = state.carry + t_h
+    if elapsed < hover - TIME_SLACK_S:
         return _held(state, _HOVER, state.ticks + 1, state.events)
-    reason = f"hovered {t_h:g} s at {machine.plan.mission.label(i)}"
+    reason = f"hovered {hover:g} s at {machine.plan.mission.label(i)}"
     if i == machine.n:
         return _held(state, Mode.END, 1, _logged(state, Mode.END, reason))
     mode = _SEGMENT_MODES[machine.curves[i].kind]
-    return _enter_segment(state, mode, i, machine.curves[i], _logged(state, mode, reason))
+    carry = elapsed - hover if elapsed > hover else 0.0
+    return _enter_segment(state, mode, i, machine.curves[i], _logged(state, mode, reason), carry)
 
 
 def _safe_landing(state: FsmState, report: VehicleReport) -> tuple[FsmState, Outputs]:
@@ -330,7 +360,7 @@ def _rejoin(state: FsmState) -> tuple[FsmState, Outputs]:
     i = min(state.i, machine.n - 1)
     segment = rejoin_segment(machine.plan, i, (state.x, state.y, state.z), machine.config.rejoin_accel_mps2)
     if segment is None:
-        return _segment_end(state._replace(i=i, curve=machine.curves[i]))
+        return _segment_end(state._replace(i=i, curve=machine.curves[i]), 0.0)
     mode = _SEGMENT_MODES[segment.kind]
     label = machine.plan.mission.label(segment.start + 1)
     events = _logged(state, mode, f"rejoining towards {label} after Pilot_assist")
@@ -340,16 +370,16 @@ def _rejoin(state: FsmState) -> tuple[FsmState, Outputs]:
 def _descend(
     state: FsmState, v_previous: float, ticks: int, events: tuple, safe: bool = False
 ) -> tuple[FsmState, Outputs]:
-    """λ(Descent): straight down at a sink rate ramped towards ``descent_speed_mps``. A safe
-    landing (``safe``, kept in ``aborted``) sinks at ``safe_descent_speed_mps`` down to the height
-    from which the ramp reaches ``descent_speed_mps`` at ``descent_start_height_m``."""
+    """λ(Descent): straight down at a sink rate ramped towards the mission's ``descent_speed``. A
+    safe landing (``safe``, kept in ``aborted``) sinks at ``safe_descent_speed_mps`` down to the
+    height from which the ramp reaches ``descent_speed`` at ``descent_height``."""
     machine = state.machine
     config = machine.config
-    target = config.descent_speed_mps
+    target = machine.descent_speed
     if safe:
         fast = config.safe_descent_speed_mps
-        ramp_m = (fast * fast - target * target) / (2.0 * config.descent_ramp_mps2)
-        if -state.z > config.descent_start_height_m + ramp_m:
+        ramp_m = (fast * fast - target * target) / (2.0 * machine.descent_ramp)
+        if -state.z > machine.descent_height + ramp_m:
             target = fast
     change = target - v_previous
     limit = machine.descent_step
@@ -358,7 +388,7 @@ def _descend(
     z = state.z + ts * v
     new = FsmState(
         machine, _DESCENT, state.k + 1, state.i, state.l + ts * v, ticks, state.u, v, state.x, state.y, z,
-        0.0, 0.0, v, state.psi, state.curve, False, safe, events,
+        0.0, 0.0, v, state.psi, state.curve, False, safe, events, 0.0,
     )
     return new, _new(Outputs, (state.x, state.y, z, 0.0, 0.0, v, state.psi, _CODES[_DESCENT]))
 
@@ -401,7 +431,7 @@ def _assist(state: FsmState, report: VehicleReport, ticks: int, events: tuple) -
     new = FsmState(
         state.machine, _PILOT_ASSIST, state.k + 1, state.i, state.l, ticks, state.u, state.v,
         report.x, report.y, report.z, report.vx, report.vy, report.vz, psi, state.curve, state.rejoin,
-        state.aborted, events,
+        state.aborted, events, 0.0,
     )
     code = _CODES[_PILOT_ASSIST]
     return new, _new(Outputs, (report.x, report.y, report.z, report.vx, report.vy, report.vz, psi, code))

@@ -218,7 +218,8 @@ def time_limit_s(plan: Plan, settings: SimSettings) -> float:
     fsm = settings.fsm
     predicted = plan.total_time_s
     ground = fsm.ground_time_s + fsm.runup_timeout_s
-    descent = fsm.descent_start_height_m / fsm.descent_speed_mps
+    limits = plan.mission.settings
+    descent = limits.descent_height_m / limits.descent_speed_mps
     braking = plan.mission.settings.max_speed_mps / fsm.brake_decel_mps2
     # The pilot may take the vehicle as far as the envelope's speed allows before the mission
     # resumes; the rejoin back from there is a phase of its own (fsm/rejoin.py).
@@ -232,7 +233,7 @@ def time_limit_s(plan: Plan, settings: SimSettings) -> float:
     if settings.faults.active:
         # A safe landing may start anywhere: brake, hold, descend from the highest waypoint.
         top_m = max(-w.position[2] for w in plan.mission.waypoints)
-        margin += braking + fsm.safe_hold_s + top_m / fsm.descent_speed_mps
+        margin += braking + fsm.safe_hold_s + top_m / limits.descent_speed_mps
     return predicted + ground + descent + braking + manual + margin
 
 

@@ -1,7 +1,8 @@
 """From a mission to the plan the FSM flies (§5): P, L, T_h and the predicted time.
 
 Segment 0 is the vertical takeoff from the ground start to the waypoint straight above it
-(§6.2); when the mission lands, the last segment is the vertical landing. Every other segment
+(§6.2); when the mission lands, the last segment is the vertical landing, timed as it is flown
+(WP_land, then Descent: ``trajectory.landing``). Every other segment
 is flight: the cardinal spline (Eq. 2) or the polygon (§7.1) through the airborne waypoints only,
 so the vertical legs never bend the horizontal curve.
 """
@@ -16,6 +17,7 @@ import numpy as np
 
 from smoothflight.errors import MissionError
 from smoothflight.mission import Mission, Waypoint
+from smoothflight.trajectory.landing import landing_time
 from smoothflight.trajectory.length import segment_lengths
 from smoothflight.trajectory.plan import Plan, PlanOptions, PositionMode
 from smoothflight.trajectory.segment import Segment, SegmentKind
@@ -106,6 +108,8 @@ def build_plan(mission: Mission, options: PlanOptions = DEFAULT_OPTIONS) -> Plan
     all_schedules = np.concatenate(schedules)
     check_speed_limit(mission, all_schedules)
     times = traversal_times(lengths, all_schedules)
+    if mission.lands:
+        times[-1] = landing_time(float(lengths[-1]), all_schedules[-1], settings)
 
     plan = Plan(
         mission=mission,

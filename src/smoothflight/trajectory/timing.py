@@ -43,8 +43,8 @@ def linear_times(lengths: np.ndarray, v0: np.ndarray, v1: np.ndarray) -> np.ndar
     return np.where(close, lengths / v0, lengths * np.log1p(safe / v0) / safe)
 
 
-def _breakpoints(cubic: np.ndarray) -> list[float]:
-    """Where on (0, 1) p_v crosses v_ε or turns: the integrand's kinks and peaks."""
+def _breakpoints(cubic: np.ndarray, upper: float = 1.0) -> list[float]:
+    """Where on (0, upper) p_v crosses v_ε or turns: the integrand's kinks and peaks."""
     a, b, c, d = cubic
     candidates = np.concatenate(
         [np.roots([a, b, c, d - V_EPSILON]), np.roots([3.0 * a, 2.0 * b, c])]
@@ -54,26 +54,27 @@ def _breakpoints(cubic: np.ndarray) -> list[float]:
     # sliver it cannot resolve; the kink stays inside a subinterval quad adapts to anyway.
     points: list[float] = []
     for root in real:
-        if BREAK_SEPARATION < root < 1.0 - BREAK_SEPARATION and (
+        if BREAK_SEPARATION < root < upper - BREAK_SEPARATION and (
             not points or root - points[-1] > BREAK_SEPARATION
         ):
             points.append(float(root))
     return points
 
 
-def cubic_time(length: float, cubic: np.ndarray) -> float:
-    """t = l ∫₀¹ dσ / max(p_v(σ), v_ε) for one cubic schedule (Eq. 4)."""
+def cubic_time(length: float, cubic: np.ndarray, upper: float = 1.0) -> float:
+    """t = l ∫₀^upper dσ / max(p_v(σ), v_ε) for one cubic schedule (Eq. 4; ``upper`` < 1: the
+    time to σ = upper)."""
     a, b, c, d = (float(x) for x in cubic)
 
     def inverse_speed(sigma: float) -> float:
         value = ((a * sigma + b) * sigma + c) * sigma + d
         return 1.0 / (value if value > V_EPSILON else V_EPSILON)
 
-    points = _breakpoints(cubic)
+    points = _breakpoints(cubic, upper)
     value, _ = quad(
         inverse_speed,
         0.0,
-        1.0,
+        upper,
         points=points or None,
         epsabs=QUAD_ABSOLUTE_TOLERANCE_S / length,
         epsrel=QUAD_RELATIVE_TOLERANCE,
