@@ -3,13 +3,21 @@ exit 2 with one line and no output file on every error."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from smoothflight.cli.main import main
+from smoothflight.errors import MissionError
 from smoothflight.formats import import_mission, load_mission
+from smoothflight.formats.mavlink import GEODETIC_RESOLUTION_M
+from smoothflight.formats.writers import write_mission
+from smoothflight.mission import SETTING_KEYS, Settings
+from tests.formats.test_writers import missions
 
 FIXTURES = Path(__file__).parent / "fixtures"
 FIXTURE_NAMES = ("survey_loop.plan", "nulls_land.plan", "mission_planner.waypoints")
@@ -27,10 +35,12 @@ def _same_flight(a, b) -> None:
 @pytest.mark.parametrize("suffix", SUFFIXES)
 def test_fixture_through_a_format_and_back(tmp_path, capsys, fixture, suffix):
     original = import_mission(FIXTURES / fixture).mission
-    out = tmp_path / f"converted{suffix}"
+    stem = Path(fixture).stem
+    out = tmp_path / f"{stem}{suffix}"
     home_args = [f"--home={original.home.lat_deg},{original.home.lon_deg},{original.home.alt_amsl_m}"]
     assert main(["convert", str(FIXTURES / fixture), str(out)]) == 0
-    again = tmp_path / "again.plan"
+    (tmp_path / "again").mkdir()
+    again = tmp_path / "again" / f"{stem}.plan"
     # A CSV keeps no home: converting it back to a geodetic format needs --home.
     extra = home_args if suffix == ".csv" else []
     assert main(["convert", str(out), str(again), *extra]) == 0
@@ -122,3 +132,87 @@ def test_an_unknown_output_extension_exits_2(tmp_path, capsys):
     assert "unknown output extension '.kml'" in _refused(
         capsys, ["convert", str(FIXTURES / "nulls_land.plan"), str(out)], out
     )
+
+
+FORMATS = (".yaml", ".json", ".csv", ".plan", ".waypoints")
+GEODETIC = (".plan", ".waypoints")
+
+
+def _plan_outcome(mission):
+    """The plan's numbers (or the rule that refuses it), without the file it came from."""
+    from smoothflight.trajectory.build import build_plan
+    from smoothflight.trajectory.serialise import plan_to_dict
+
+    try:
+        plan = plan_to_dict(build_plan(mission))
+    except MissionError as error:
+        return ("refused", error.rule)  # the item is named as each format labels it
+    del plan["source"]
+    return (plan, mission.settings)
+
+
+def _same_outcome(got, want, tolerance):
+    if want[0] == "refused" or got[0] == "refused":
+        assert got == want
+        return
+    (plan, settings), (expected, expected_settings) = got, want
+    assert settings == expected_settings
+    assert (plan["name"], plan["options"], plan["hover_times_s"]) == (
+        expected["name"], expected["options"], expected["hover_times_s"]
+    )
+    assert plan["total_time_s"] == pytest.approx(expected["total_time_s"], rel=tolerance, abs=tolerance)
+    for a, b in zip(plan["segments"], expected["segments"], strict=True):
+        for key in ("x", "y", "z", "v"):
+            assert a[key] == pytest.approx(b[key], abs=tolerance)
+        assert a["time_s"] == pytest.approx(b["time_s"], rel=tolerance, abs=tolerance)
+
+
+@st.composite
+def named_missions(draw):
+    """The writers' random missions, with a name and the default settings or not."""
+    mission = draw(missions())
+    settings = draw(st.sampled_from([Settings(), Settings(endurance_s=1e6, reserve_s=0.0), Settings(12.0)]))
+    return dataclasses.replace(mission, name=draw(st.sampled_from(["trip", "Survey 2"])), settings=settings)
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(mission=named_missions(), file_named_after_the_mission=st.booleans())
+def test_every_conversion_loads_back_as_the_same_plan_or_is_refused(
+    tmp_path_factory, capsys, mission, file_named_after_the_mission
+):
+    """For every pair of formats, ``convert`` → load gives the source's plan (positions from a
+    geodetic file to its micrometre), or exit 2 naming the name or setting the format cannot carry,
+    with no file written."""
+    root = tmp_path_factory.mktemp("pairs")
+    for source_suffix in FORMATS:
+        source = root / "source" / f"{mission.name}{source_suffix}"
+        source.parent.mkdir(exist_ok=True)
+        try:
+            write_mission(source, mission)
+        except MissionError:
+            continue  # this format cannot hold the mission at all: there is nothing to convert from
+        original = import_mission(source).mission
+        want = _plan_outcome(original)
+        for target_suffix in FORMATS:
+            folder = root / f"{source_suffix[1:]}-{target_suffix[1:]}"
+            folder.mkdir()
+            target = folder / f"{mission.name if file_named_after_the_mission else 'other'}{target_suffix}"
+            home = original.home
+            extra = ["--home=47.1,8.2,400"] if home is None and target_suffix in GEODETIC else []
+            code = main(["convert", str(source), str(target), *extra])
+            err = capsys.readouterr().err
+            lost = []
+            if target_suffix in (".csv", *GEODETIC):
+                lost = [f"the name {original.name!r}"] if target.stem != original.name else []
+                lost += [
+                    f"'{key}'" for key, name in SETTING_KEYS.items()
+                    if getattr(original.settings, name) != getattr(Settings(), name)
+                ]
+            if lost:
+                assert code == 2 and not target.exists(), (source_suffix, target_suffix)
+                assert err.count("\n") == 1 and lost[0] in err
+                continue
+            assert code == 0, (source_suffix, target_suffix, err)
+            geodetic = source_suffix in GEODETIC or target_suffix in GEODETIC
+            tolerance = 100 * GEODETIC_RESOLUTION_M if geodetic else 0.0
+            _same_outcome(_plan_outcome(import_mission(target).mission), want, tolerance)

@@ -124,12 +124,20 @@ def test_round_trip_through_every_format_keeps_positions_to_1mm_speeds_and_holds
             assert back.mission.home == mission.home
 
 
-def test_notes_name_what_a_format_cannot_keep(tmp_path):
-    mission = sample_mission(name="survey", settings_=Settings(max_speed_mps=12.0))
-    notes = write_mission(tmp_path / "other.csv", mission)
-    assert any("name 'survey' is not kept" in note for note in notes)
-    assert any("settings" in note for note in notes)
-    assert any("home is not kept by csv" in note for note in notes)
+@pytest.mark.parametrize("suffix", [".csv", ".plan", ".waypoints"])
+def test_a_name_or_setting_the_format_cannot_carry_is_refused_and_nothing_written(tmp_path, suffix):
+    """CSV, .plan and WPL hold no name (a mission read from them is named after the file) and no
+    settings (it flies the defaults): converting what they would lose is refused, naming it."""
+    with pytest.raises(MissionError, match=r"named after the file, so the name 'survey' would be lost"):
+        write_mission(tmp_path / f"other{suffix}", sample_mission(name="survey"))
+    with pytest.raises(MissionError, match=r"cannot carry 'max_speed' 12: it would load with the default 10"):
+        write_mission(tmp_path / f"survey{suffix}", sample_mission(name="survey", settings_=Settings(12.0)))
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_notes_name_what_a_format_keeps_differently(tmp_path):
+    mission = sample_mission(name="survey")
+    assert write_mission(tmp_path / "survey.csv", mission) == ("the geodetic home is not kept by csv files",)
     assert write_mission(tmp_path / "survey.yaml", mission) == ()
 
 
@@ -147,7 +155,7 @@ def test_a_ground_start_off_the_origin_becomes_the_exported_home(tmp_path):
 
 @pytest.mark.parametrize("suffix", [".plan", ".waypoints", ".txt"])
 def test_geodetic_formats_refuse_a_mission_without_home_and_write_nothing(tmp_path, suffix):
-    path = tmp_path / f"local{suffix}"
+    path = tmp_path / f"sample{suffix}"
     with pytest.raises(MissionError, match="geodetic and the mission has no home"):
         write_mission(path, sample_mission(home=None))
     assert list(tmp_path.iterdir()) == []
@@ -163,11 +171,11 @@ def test_a_waypoint_that_would_sit_at_lat_lon_zero_is_refused(tmp_path):
     points = [Waypoint(0, 0, 0, 0), Waypoint(0, 0, 10, 0), Waypoint(50, 0, 10, 3.0), Waypoint(0, 0, 12, 3.0)]
     mission = make_mission("null_island", points, home=Home(0.0, 0.0, 0.0))
     with pytest.raises(MissionError, match="waypoint 4: sits at lat = lon = 0"):
-        write_mission(tmp_path / "n.plan", mission)
+        write_mission(tmp_path / "null_island.plan", mission)
     assert list(tmp_path.iterdir()) == []
 
 
 def test_wpl_refuses_a_home_at_lat_lon_zero_which_it_reads_as_no_home(tmp_path):
     with pytest.raises(MissionError, match="WPL reads a home at lat = lon = 0"):
-        write_mission(tmp_path / "n.waypoints", sample_mission(home=Home(0.0, 0.0, 0.0)))
+        write_mission(tmp_path / "sample.waypoints", sample_mission(home=Home(0.0, 0.0, 0.0)))
     assert list(tmp_path.iterdir()) == []

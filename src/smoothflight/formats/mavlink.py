@@ -283,6 +283,7 @@ def _position(
             x, y = (current.x, current.y) if current is not None else (0.0, 0.0)
         else:
             x, y, _ = geodesy.to_local(home, lat, lon, home.alt_amsl_m)
+            x, y = local_metres(float(x)), local_metres(float(y))
         alt = _finite(p7)
         if alt == 0.0 and current is not None:
             alt = current.alt
@@ -478,6 +479,17 @@ class ExportItem:
     command: int
     frame: int
     params: tuple[float, ...]
+
+
+GEODETIC_RESOLUTION_M = 1e-6
+"""Local coordinates read from latitude and longitude are rounded to the micrometre: a float64
+degree resolves 1e-9 m and the geodesy's round trip errs by about that, so the digits below it
+are noise (a waypoint written at y = 0 read back as -1.5e-11 m), and no mission means them."""
+
+
+def local_metres(value: float) -> float:
+    """``value`` (m) rounded to GEODETIC_RESOLUTION_M, with no negative zero."""
+    return round(value, 6) + 0.0
 
 
 def _at(

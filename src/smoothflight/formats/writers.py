@@ -1,8 +1,10 @@
 """Mission writers for every format the loader reads; the format follows the output's extension.
 
-Every file goes through :mod:`smoothflight.atomic`, so a failed write leaves no file behind. Each
-writer returns notes naming what its format cannot hold (a CSV keeps no home, a ``.plan`` no
-settings), which ``smoothflight convert`` prints on stderr.
+Every file goes through :mod:`smoothflight.atomic`, so a failed write leaves no file behind. A
+conversion whose file would not load back as the same plan is refused, naming what the format
+cannot carry (CSV, ``.plan`` and WPL files hold no name and no settings); the writers return notes
+on what changes without changing the plan (a CSV keeps no home), which ``smoothflight convert``
+prints on stderr.
 """
 
 from __future__ import annotations
@@ -71,12 +73,36 @@ def csv_text(mission: Mission) -> str:
     return buffer.getvalue()
 
 
+NAMED_BY_FILE = frozenset({"csv", "plan", "wpl"})
+"""Formats with no name and no settings: a mission read from them is named after the file and
+flies the default settings."""
+
+
+def check_kept(mission: Mission, path: Path, kind: str) -> None:
+    """Refuse a conversion whose file would not load back as ``mission``'s plan: a name or a
+    setting the format cannot carry is named, with the format that carries it."""
+    if kind not in NAMED_BY_FILE:
+        return
+    if mission.name != path.stem:
+        raise MissionError(
+            str(path),
+            f"a {kind} file is named after the file, so the name {mission.name!r} would be lost "
+            f"(write it to {mission.name}{path.suffix}, or to .yaml or .json)",
+        )
+    defaults = Settings()
+    for key, field_name in SETTING_KEYS.items():
+        value, default = getattr(mission.settings, field_name), getattr(defaults, field_name)
+        if value != default:
+            raise MissionError(
+                str(path),
+                f"a {kind} file cannot carry '{key}' {value:g}: it would load with the default {default:g}"
+                " (write .yaml or .json, which carry every setting)",
+            )
+
+
 def _notes(mission: Mission, path: Path, kind: str) -> tuple[str, ...]:
+    """What the file keeps differently without changing the plan: the home (no part of the plan)."""
     notes = []
-    if kind in ("csv", "plan", "wpl") and mission.name != path.stem:
-        notes.append(f"the name {mission.name!r} is not kept: {kind} files take the name of the file")
-    if kind in ("csv", "plan", "wpl") and mission.settings != Settings():
-        notes.append(f"the mission settings (max_speed, endurance, ...) are not kept by {kind} files")
     if kind == "csv" and mission.home is not None:
         notes.append("the geodetic home is not kept by csv files")
     start = mission.waypoints[0]
@@ -96,6 +122,7 @@ def write_mission(path: str | Path, mission: Mission) -> tuple[str, ...]:
     """
     target = Path(path)
     kind = format_of(target)
+    check_kept(mission, target, kind)
     if kind in GEODETIC_FORMATS:
         home: Home | None = mission.home
         if home is None:
