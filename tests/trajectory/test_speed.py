@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import itertools
-
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -70,9 +68,10 @@ def test_catmull_rom_overshoots_where_the_paper_says_it_does():
     assert _values(schedule).max() > 2.0 + 0.05
 
 
-speed_lists = st.lists(st.sampled_from([0.0, 0.5, 1.0, 2.0, 3.5, 4.0, 6.0]), min_size=2, max_size=10).filter(
-    lambda v: v[0] == 0.0 and all(not (a == 0.0 and b == 0.0) for a, b in itertools.pairwise(v))
-)
+speed_lists = st.lists(
+    st.tuples(st.sampled_from([0.5, 1.0, 2.0, 3.5, 4.0, 6.0]), st.booleans()), min_size=1, max_size=9
+).map(lambda moves: ([0.0] + [v for speed, stop in moves for v in ((speed, 0.0) if stop else (speed,))])[:10])
+"""Waypoint speeds from a hover, never two hovers in a row: each stop follows a moving waypoint."""
 
 
 @settings(max_examples=100, deadline=None)
