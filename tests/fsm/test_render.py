@@ -258,3 +258,14 @@ def test_plan_json_times_are_the_rendered_times(path, capsys):
         assert abs(time - segment["time_s"]) <= TS + 1e-9, (segment["index"], time, segment["time_s"])
     assert abs(_flight_time(rendering) - planned["total_time_s"]) <= 1.0
 
+
+
+def test_a_render_keeps_a_float_per_column_per_tick():
+    """The rows live in one float table, sized from the plan's predicted time: a margin of a few
+    ticks per segment, never the doubling that an underestimate would cost."""
+    for path in EXAMPLES:
+        plan = build_plan(load_mission(path))
+        rendering = render_plan(plan)
+        table = rendering.position.base
+        assert table is rendering.t.base and table.dtype == np.float64 and table.shape[1] == 12
+        assert rendering.t.size <= table.shape[0] <= rendering.t.size + 4 * plan.n + 16 + round(10.0 / TS)

@@ -69,11 +69,12 @@ def tick_budget(plan: Plan, config: FsmConfig) -> int:
 
 
 def expected_ticks(plan: Plan, config: FsmConfig) -> int:
-    """Ticks a render of ``plan`` takes: Off, Ground, Runup, the predicted time, End (and a margin
-    for the end of a mission flown at speed, which brakes at the last waypoint)."""
+    """Ticks a render of ``plan`` takes: Off, Ground, Runup, the predicted time, End, with margins
+    for the braking at the end of a mission flown at speed and for the paper's Euler lag (under
+    ln(v₁/v_ε) T_s / 2, three ticks, per segment)."""
     braking = plan.mission.settings.max_speed_mps / config.brake_decel_mps2
     seconds = config.ground_time_s + plan.total_time_s + braking
-    return int(seconds / config.ts_s) + 2 * plan.n + 16
+    return int(seconds / config.ts_s) + 4 * plan.n + 16
 
 
 def render_plan(plan: Plan, config: FsmConfig | None = None) -> Rendering:
