@@ -6,9 +6,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from smoothflight.cli.smoothing_args import add_ends_argument, ends_from_args
 from smoothflight.cli.vehicle_args import add_vehicle_arguments, vehicle_from_args
 from smoothflight.errors import UsageError
-from smoothflight.trajectory.plan import EndTangents
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -37,12 +37,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--examples", metavar="DIR",
         help="folder of the scenario missions, <scenario>.yaml each (default: the packaged examples)",
     )
-    parser.add_argument(
-        "--ends",
-        choices=[e.value for e in EndTangents],
-        default=EndTangents.REPEAT.value,
-        help="spline end tangents (default: repeat, the paper's [x1 x1 x2 x3], §8)",
-    )
+    add_ends_argument(parser)
     parser.add_argument(
         "--estimator",
         choices=("none", "ekf"),
@@ -88,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
         Path(args.out),
         backend,
         examples,
-        EndTangents(args.ends),
+        ends_from_args(args),
         args.estimator,
         vehicle,
     )
