@@ -8,13 +8,14 @@ import math
 import numpy as np
 import pytest
 
-from smoothflight.control.autopilot import FLY, AutopilotState, begin_tick, cascade
+from smoothflight.control.autopilot import FLY, MANUAL, SPIN_ON_LON, AutopilotState, begin_tick, cascade
 from smoothflight.control.gains import load_config
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
 from smoothflight.plant.integrate import ON_GROUND, step
 from smoothflight.sim.log import COLUMNS, INDEX, empty_table
-from smoothflight.sim.tick import NOT_FINITE, OUTSIDE_ENVELOPE, control_and_advance, record_and_advance
+from smoothflight.sim import tick
+from smoothflight.sim.tick import NOT_FINITE, OUTSIDE_ENVELOPE, control, control_and_advance, record_and_advance
 
 TS, SUBSTEPS = 0.02, 4
 OFFSET = 0.2
@@ -33,18 +34,34 @@ def hovering(params, z=-10.0):
     return x
 
 
-def reference(x):
+def reference_of(x):
     """Δ at the vehicle (skids 0.2 m below the c.g.): x, y, z, v_x, v_y, v_z, ψ."""
     return (x[st.X], x[st.Y], x[st.Z] + OFFSET, 0.5, -0.25, 0.125, 0.5)
+
+
+def packed(ref, m0=4, k=1, m_a=1, contact=0, copy=True, hold=0, held=(0.0,) * 5, last=(0.0, 0.0)):
+    """The tick's ``reference``, ``counters`` and ``run`` arrays, entry by entry."""
+    reference = np.zeros(tick.REFERENCE_SIZE)
+    reference[[tick.REF_X, tick.REF_Y, tick.REF_Z, tick.REF_VX, tick.REF_VY, tick.REF_VZ, tick.REF_PSI]] = ref
+    reference[tick.REF_M0] = m0
+    reference[[tick.REF_PSI_LAST, tick.REF_V_D_LAST]] = last
+    reference[tick.REF_HELD:tick.REF_HELD + 5] = held
+    counters = np.zeros(tick.COUNTERS_SIZE, dtype=np.int64)
+    counters[[tick.C_K, tick.C_M_A, tick.C_CONTACT, tick.C_HOLD]] = (k, m_a, contact, hold)
+    counters[[tick.C_SUBSTEPS, tick.C_COPY_STICKS]] = (SUBSTEPS, copy)
+    run = np.zeros(tick.RUN_SIZE)
+    run[[tick.RUN_OFFSET, tick.RUN_MAX_TILT, tick.RUN_MAX_SPEED_SQ, tick.RUN_MAX_DISTANCE_SQ, tick.RUN_TS]] = (
+        OFFSET, *LOOSE, TS
+    )
+    return reference, counters, run
 
 
 def record(params, x, controls, out, table, k=1, copy=True, ref=None, envelope=LOOSE, m0=4, m_a=1, contact=0):
     wind = np.zeros((3, 3))
     wind[k] = (0.7, -0.3, 0.1)
-    return record_and_advance(
-        copy, table, k, m0, m_a, contact, *(ref or reference(x)), OFFSET, out, *envelope, x, controls, wind,
-        TS, SUBSTEPS, params,
-    )
+    reference, counters, run = packed(ref or reference_of(x), m0, k, m_a, contact, copy)
+    run[[tick.RUN_MAX_TILT, tick.RUN_MAX_SPEED_SQ, tick.RUN_MAX_DISTANCE_SQ]] = envelope
+    return record_and_advance(table, reference, counters, run, out, x, controls, wind, params)
 
 
 def test_the_row_holds_the_reference_the_state_before_the_tick_and_the_sticks(params):
@@ -56,7 +73,7 @@ def test_the_row_holds_the_reference_the_state_before_the_tick_and_the_sticks(pa
     flags = record(params, x, controls, out, table, m0=5, m_a=0, contact=1)
     row = dict(zip(COLUMNS, table[1], strict=True))
     assert (row["m0"], row["m_a"], row["contact"]) == (5, 0, 1)
-    ref = reference(before)
+    ref = reference_of(before)
     assert [row[c] for c in ("x_fsm", "y_fsm", "z_fsm", "vx_fsm", "vy_fsm", "vz_fsm", "psi_fsm")] == list(ref)
     assert (row["phi_ref"], row["theta_ref"]) == (out[5], out[6])
     assert [row[name] for name in st.STATE_NAMES] == before.tolist()
@@ -95,7 +112,7 @@ def test_without_copy_the_row_logs_the_servos_the_caller_put_in_the_control_vect
 )
 def test_the_envelope_flag_is_set_by_the_state_before_the_tick(params, change, outside):
     x = hovering(params)
-    ref = reference(x)
+    ref = reference_of(x)
     index, value = change
     x[index] = value
     flags = record(params, x, st.controls(), np.zeros(11), empty_table(3), ref=ref)
@@ -136,20 +153,41 @@ def test_the_fused_call_is_the_cascade_then_the_row_and_the_plant(params):
         x[st.U] = 2.0
         controls = st.controls()
         table = empty_table(3)
-        ref = reference(x)
+        ref = reference_of(x)
         held = begin_tick(config, ap, ref[6], ref[5], 5, 1, None, None)
         assert ap.hold == FLY
         wind = np.zeros((3, 3))
-        tail = (table, 1, 5, 1, 0, *ref, OFFSET, ap.out, *LOOSE, x, controls, wind, TS, SUBSTEPS, params)
+        reference, counters, run = packed(ref, 5, hold=ap.hold, held=held, last=(ap.psi_fsm, ap.v_d_fsm))
+        tail = (table, reference, counters, run, ap.out, x, controls, wind, params)
+        autopilot = (ap.pids, ap.gains, ap.limits, ap.constants, x)
         if fused:
-            flags = control_and_advance(
-                ap.pids, ap.gains, ap.limits, ap.constants, x, ap.psi_fsm, ap.v_d_fsm, ap.hold, *held, *tail
-            )
+            flags = control_and_advance(*autopilot, *tail)
+        else:
+            control(*autopilot, reference, counters, run, ap.out)
+            flags = record_and_advance(*tail)
+        results.append((flags, x.tobytes(), table.tobytes(), ap.pids.tobytes(), ap.out.tobytes()))
+    assert results[0] == results[1]
+
+
+@pytest.mark.parametrize("hold", [FLY, MANUAL, SPIN_ON_LON])
+def test_the_packed_cascade_is_the_cascade_on_the_skids_reference_moved_to_the_cg(params, hold):
+    """``control`` unpacks Δ_k, the feed-forward's last values and the held sticks in
+    ``control.autopilot.cascade``'s order, with z_fsm − offset."""
+    config = load_config()
+    outs = []
+    for packed_call in (True, False):
+        ap = AutopilotState(config, 5)
+        x = hovering(params)
+        x[st.V] = -1.5
+        ref = (3.5, -4.25, -9.0, 1.0, -0.5, 0.25, 0.75)
+        held = (0.1, 0.2, 0.3, 0.4, 0.5)
+        if packed_call:
+            reference, counters, run = packed(ref, 5, hold=hold, held=held, last=(0.7, 0.2))
+            control(ap.pids, ap.gains, ap.limits, ap.constants, x, reference, counters, run, ap.out)
         else:
             cascade(
                 ap.pids, ap.gains, ap.limits, ap.constants, x, ref[0], ref[1], ref[2] - OFFSET, *ref[3:7],
-                ap.psi_fsm, ap.v_d_fsm, ap.hold, *held, ap.out,
+                0.7, 0.2, hold, *held, ap.out,
             )
-            flags = record_and_advance(True, *tail)
-        results.append((flags, x.tobytes(), table.tobytes(), ap.pids.tobytes(), ap.out.tobytes()))
-    assert results[0] == results[1]
+        outs.append((ap.out.tobytes(), ap.pids.tobytes()))
+    assert outs[0] == outs[1]

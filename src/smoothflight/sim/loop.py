@@ -42,7 +42,7 @@ from enum import StrEnum
 
 import numpy as np
 
-from smoothflight.control.autopilot import AutopilotConfig, AutopilotState, begin_tick, cascade, end_tick
+from smoothflight.control.autopilot import AutopilotConfig, AutopilotState, begin_tick, end_tick
 from smoothflight.control.gains import load_config
 from smoothflight.control.manual import StickLog, Sticks, pilot_sticks
 from smoothflight.errors import SmoothflightError
@@ -61,14 +61,38 @@ from smoothflight.sim.estimator import EstimatorSettings, start_estimator
 from smoothflight.sim.health import HealthLimits, HealthState, health_step
 from smoothflight.sim.log import WIND_START, FlightLog, empty_table
 from smoothflight.sim.metrics import REFERENCE_OFFSET_KEY
-from smoothflight.sim.tick import NOT_FINITE, OUTSIDE_ENVELOPE, control_and_advance, record_and_advance
+from smoothflight.sim.tick import (
+    ATTITUDE,
+    C_COPY_STICKS,
+    C_SUBSTEPS,
+    COUNTERS_SIZE,
+    DISTANCE,
+    N_STICKS,
+    NOT_FINITE,
+    OUTSIDE_ENVELOPE,
+    REF_X,
+    REF_Y,
+    REF_Z,
+    REFERENCE_SIZE,
+    RUN_MAX_DISTANCE_SQ,
+    RUN_MAX_SPEED_SQ,
+    RUN_MAX_TILT,
+    RUN_OFFSET,
+    RUN_SIZE,
+    RUN_TS,
+    SPEED,
+    control,
+    control_and_advance,
+    envelope_breach,
+    record_and_advance,
+)
 from smoothflight.sim.touchdown import hard_touchdown, touchdown_speeds_mps
 from smoothflight.trajectory.plan import Plan
 
 END_MODE = int(Mode.END)
 HOVER_MODE = int(Mode.HOVER)
-_cascade, _control_and_advance, _record_and_advance = (
-    entry(cascade), entry(control_and_advance), entry(record_and_advance)
+_control, _control_and_advance, _record_and_advance = (
+    entry(control), entry(control_and_advance), entry(record_and_advance)
 )
 """The tick's compiled calls without numba's type dispatch (``smoothflight.native``): the loop
 builds every array it passes (float64, C order)."""
@@ -76,6 +100,10 @@ _X, _Y, _Z, _PSI, _OMEGA = st.X, st.Y, st.Z, st.PSI, st.OMEGA
 """The state indices the tick reads for the vehicle's report, as module constants."""
 _new = tuple.__new__
 """Builds a named tuple from a tuple without its keyword-parsing ``__new__`` (twice as fast)."""
+_REFERENCE, _COUNTERS = struct.Struct(f"={REFERENCE_SIZE}d"), struct.Struct("=4q")
+"""The per-tick entries of the tick's ``reference`` and ``counters`` arrays (sim/tick.py)."""
+_STICKS = struct.Struct(f"={N_STICKS}d")
+"""The servos' positions written into the control vector."""
 
 
 class SimError(SmoothflightError):
@@ -92,6 +120,8 @@ class EndReason(StrEnum):
     ATTITUDE = "attitude"
     SPEED = "speed"
     DISTANCE = "distance"
+    INTERRUPTED = "interrupted"
+    """Stopped from outside before its end (``Simulation.finish``, Ctrl-C in ``fly``)."""
 
 
 @dataclass(frozen=True)
@@ -284,20 +314,326 @@ def _meta(plan: Plan, settings: SimSettings, offset: float, limit: float) -> dic
     }
 
 
-def _envelope_breach(xs: list[float], out, offset: float, envelope: Envelope) -> tuple[EndReason, str]:
-    """Which limit of ``envelope`` the vehicle has left, and by how much."""
-    phi, theta = xs[st.PHI], xs[st.THETA]
-    tilt = envelope.max_tilt_rad
-    if abs(phi) > tilt or abs(theta) > tilt:
-        return EndReason.ATTITUDE, (
-            f"attitude outside the envelope: roll {math.degrees(phi):.1f} deg, pitch "
-            f"{math.degrees(theta):.1f} deg (limit {math.degrees(tilt):.0f} deg)"
+_BREACHES = {ATTITUDE: EndReason.ATTITUDE, SPEED: EndReason.SPEED, DISTANCE: EndReason.DISTANCE}
+
+
+def _envelope_breach(
+    x: np.ndarray, reference: np.ndarray, run: np.ndarray, envelope: Envelope
+) -> tuple[EndReason, str]:
+    """Which limit of ``envelope`` (``sim.tick.envelope_breach``) the vehicle has left, by how much."""
+    reason = _BREACHES[envelope_breach(x, reference, run)]
+    if reason is EndReason.ATTITUDE:
+        tilt = math.degrees(envelope.max_tilt_rad)
+        return reason, (
+            f"attitude outside the envelope: roll {math.degrees(x[st.PHI]):.1f} deg, pitch "
+            f"{math.degrees(x[st.THETA]):.1f} deg (limit {tilt:.0f} deg)"
         )
-    speed = math.sqrt(xs[st.U] ** 2 + xs[st.V] ** 2 + xs[st.W] ** 2)
-    if speed > envelope.max_speed_mps:
-        return EndReason.SPEED, f"speed {speed:.1f} m/s outside the envelope ({envelope.max_speed_mps:g} m/s)"
-    distance = math.sqrt((xs[st.X] - out.x) ** 2 + (xs[st.Y] - out.y) ** 2 + (xs[st.Z] + offset - out.z) ** 2)
-    return EndReason.DISTANCE, f"{distance:.1f} m from the reference (limit {envelope.max_distance_m:g} m)"
+    if reason is EndReason.SPEED:
+        speed = math.sqrt(x[st.U] ** 2 + x[st.V] ** 2 + x[st.W] ** 2)
+        return reason, f"speed {speed:.1f} m/s outside the envelope ({envelope.max_speed_mps:g} m/s)"
+    distance = math.sqrt(
+        (x[st.X] - reference[REF_X]) ** 2 + (x[st.Y] - reference[REF_Y]) ** 2
+        + (x[st.Z] + run[RUN_OFFSET] - reference[REF_Z]) ** 2
+    )
+    return reason, f"{distance:.1f} m from the reference (limit {envelope.max_distance_m:g} m)"
+
+
+class Simulation:
+    """One run of the closed loop, one tick per :meth:`step` (module docstring); :meth:`finish`
+    makes the :class:`Flight`.
+
+    Built from what :func:`fly` takes. Between ticks a caller may read :attr:`time_s`, :attr:`state`
+    (x at that time), :attr:`mode` and :attr:`reference` (Δ the next tick flies on), pace the
+    ticks, or stop before the run has ended (:meth:`finish` then ends it as ``INTERRUPTED``).
+    ``timed`` measures the FSM + autopilot's thread CPU time of every tick (:attr:`control_us`);
+    the cascade then runs in a compiled call of its own, apart from the plant.
+    """
+
+    __slots__ = (
+        "_ap", "_config", "_contact", "_controls", "_controls_buffer", "_counters", "_counters_buffer",
+        "_end", "_estimator", "_flags", "_fsm", "_fused", "_health", "_health_state", "_k_lost", "_limit",
+        "_m_a_at", "_n", "_offset", "_omega_nom", "_out", "_p", "_p_lost", "_pilot", "_plan", "_reference",
+        "_reference_buffer", "_reset", "_rows", "_run", "_safe_landing", "_safe_landing_t",
+        "_sensor_errors", "_servo_state", "_servos", "_settings", "_sticks_man", "_table", "_wind",
+        "control_us", "detail", "k", "ts", "x",
+    )
+
+    def __init__(
+        self,
+        plan: Plan,
+        settings: SimSettings | None = None,
+        autopilot: AutopilotConfig | None = None,
+        params: prm.XCellParams | None = None,
+        timed: bool = False,
+    ) -> None:
+        settings = settings or SimSettings()
+        packaged_config, packaged_params = _packaged_models()
+        config = autopilot or packaged_config
+        p = prm.to_array(params or packaged_params)
+        ts = settings.fsm.ts_s
+        if config.h_s != ts:
+            raise SimError(f"sample time: autopilot {config.h_s} s, FSM {ts} s; they must be the same")
+        offset = -st.rest_z(p)
+        limit = time_limit_s(plan, settings)
+        rows = math.floor(limit / ts + 1e-9) + 1
+        wind = wind_series(TurningWind(speed_mps=settings.wind_mps), limit, ts, settings.seed).ned_mps
+        # Fault points (sim/faults.py, docs/faults.md): each is None without its fault, and the tick
+        # then runs exactly as without faults.
+        faults = settings.faults
+        gusts = flt.disturbance(faults, rows, ts, settings.seed)
+        if gusts is not None:
+            wind = wind + gusts
+        self._wind = np.ascontiguousarray(wind, dtype=np.float64)  # the compiled tick's argument types
+        self._servos, self._servo_state = flt.actuators(faults, ts), flt.ActuatorState()
+        self._sensor_errors = flt.sensing(faults, rows, settings.seed, ts)
+        self._p, self._p_lost = p, flt.plant_params(faults, p)
+        self._k_lost = flt.tick_of(faults.power_loss.start_s, ts) if faults.power_loss is not None else rows
+        self._health, self._health_state = settings.health, HealthState(settings.health, ts)
+        self._safe_landing, self._safe_landing_t = "", math.nan
+        self._table = empty_table(rows)
+        self._m_a_at = manual_switch(settings, rows, ts).tolist()
+        self._pilot = settings.pilot
+        self._settings, self._plan, self._config = settings, plan, config
+        self._limit, self._rows, self.ts, self._offset = limit, rows, ts, offset
+        self._omega_nom = float(p[prm.OMEGA_NOM])
+
+        self._fsm = initial_state(plan, settings.fsm)
+        out = self._out = self._fsm.outputs
+        self.x = st.ground_state(p, out.x, out.y, psi_rad=out.psi)
+        self._estimator = start_estimator(
+            settings.estimator, settings.seed, p, ts, settings.fsm.ground_time_s, rows, offset
+        )
+        self._ap = AutopilotState(config, out.m0)
+        self._controls = np.zeros(st.N_CONTROLS)
+        self._controls_buffer = memoryview(self._controls).cast("B")
+        self._reference = np.zeros(REFERENCE_SIZE)
+        self._reference_buffer = memoryview(self._reference).cast("B")
+        self._counters = np.zeros(COUNTERS_SIZE, dtype=np.int64)
+        self._counters_buffer = memoryview(self._counters).cast("B")
+        self._counters[C_SUBSTEPS] = settings.substeps
+        self._counters[C_COPY_STICKS] = self._servos is None
+        envelope = settings.envelope
+        self._run = np.zeros(RUN_SIZE)
+        self._run[[RUN_OFFSET, RUN_MAX_TILT, RUN_MAX_SPEED_SQ, RUN_MAX_DISTANCE_SQ, RUN_TS]] = (
+            offset, envelope.max_tilt_rad, envelope.max_speed_mps**2, envelope.max_distance_m**2, ts
+        )
+        self._contact = 1
+        self._sticks_man: Sticks | None = None
+        self._end: EndReason | None = None
+        self.detail = ""
+        self.control_us: list[float] | None = [] if timed else None
+        self._fused = self._servos is None and not timed
+        self._flags = 0
+        self._reset = False
+        self._n = 0
+        self.k = 0
+
+    @property
+    def time_s(self) -> float:
+        """t_k of the next tick: the time of :attr:`state`."""
+        return self.k * self.ts
+
+    @property
+    def state(self) -> np.ndarray:
+        """The plant's true state at :attr:`time_s` (a copy)."""
+        return self.x.copy()
+
+    @property
+    def reference(self):
+        """Δ the next tick flies on (``fsm.FsmOutputs``: x_fsm … ψ_fsm, m₀)."""
+        return self._out
+
+    @property
+    def mode(self) -> Mode:
+        """The FSM's state."""
+        return Mode(self._out.m0)
+
+    @property
+    def ended(self) -> bool:
+        return self._end is not None
+
+    @property
+    def end(self) -> EndReason | None:
+        """Why the run stopped; None while it goes on."""
+        return self._end
+
+    def _stop(self, end: EndReason, detail: str, n: int) -> None:
+        self._end, self.detail, self._n = end, detail, n
+
+    def step(self) -> bool:
+        """Fly tick k (module docstring, steps 1–4); False once the run has ended."""
+        if self._end is not None:
+            return False
+        k, ts, x, out, ap, flags = self.k, self.ts, self.x, self._out, self._ap, self._flags
+        xs = x.tolist()
+        if flags & NOT_FINITE:
+            bad = [st.STATE_NAMES[j] for j, value in enumerate(xs) if not math.isfinite(value)]
+            self._stop(EndReason.NOT_FINITE, f"state not finite at t = {k * ts:.2f} s ({', '.join(bad)})", k)
+            return False
+        _, _, _, _, _, vz_fsm, psi_fsm, m0 = out
+        controls = self._controls
+        # Estimator hook (sim/estimator.py): the FSM and the autopilot see xc, the plant, the safety
+        # monitor and the log keep the true xs. Without an estimator xc is xs.
+        xc, height_agl = xs, math.nan
+        estimator = self._estimator
+        if estimator is not None:
+            xc, height_agl = estimator.see(k, x, xs, controls, self._wind[k - 1 if k else 0], m0)
+        if self._sensor_errors is not None:
+            xc = flt.sense(self._sensor_errors, xc, k)  # fault point: sensor noise and bias
+        m_a = self._m_a_at[k]
+        if m_a == 1:
+            self._sticks_man = None
+        elif self._pilot is not None:
+            self._sticks_man = pilot_sticks(self._pilot, k * ts)
+        elif self._sticks_man is None:
+            self._sticks_man = ap.applied()  # the pilot takes over holding the sticks where they were
+        timing = self.control_us
+        if timing is not None:
+            c0 = time.thread_time_ns()
+        health_state = self._health_state
+        held = begin_tick(
+            self._config, ap, psi_fsm, vz_fsm, m0, m_a, self._sticks_man, health_state.stuck, self._reset
+        )
+        _REFERENCE.pack_into(self._reference_buffer, 0, *out, ap.psi_fsm, ap.v_d_fsm, *held)
+        _COUNTERS.pack_into(self._counters_buffer, 0, k, m_a, self._contact, ap.hold)
+        seen = x if xc is xs else np.asarray(xc, dtype=np.float64)
+        plant_params = self._p if k < self._k_lost else self._p_lost
+        commanded = delivered = None
+        # The cascade, row k, the envelope check and the plant's tick (sim/tick.py): x(t_k+1) is
+        # not read before the next tick, the rest of this one works on xs and xc.
+        if self._fused:
+            flags = _control_and_advance(
+                ap.pids, ap.gains, ap.limits, ap.constants, seen, self._table, self._reference,
+                self._counters, self._run, ap.out, x, controls, self._wind, plant_params,
+            )
+            end_tick(ap, psi_fsm, vz_fsm)
+        else:
+            _control(
+                ap.pids, ap.gains, ap.limits, ap.constants, seen, self._reference, self._counters, self._run,
+                ap.out,
+            )
+            end_tick(ap, psi_fsm, vz_fsm)
+            if timing is not None:
+                c1 = time.thread_time_ns()
+            if self._servos is not None:  # fault point: the servos' positions go to the plant
+                commanded = ap.applied()
+                delivered = flt.actuate(self._servos, self._servo_state, commanded, k)
+                _STICKS.pack_into(self._controls_buffer, 0, *delivered)
+            flags = _record_and_advance(
+                self._table, self._reference, self._counters, self._run, ap.out, x, controls, self._wind,
+                plant_params,
+            )
+        self._flags = flags
+        self.k = k + 1
+        if m0 == END_MODE and out.vx == 0.0 and out.vy == 0.0 and vz_fsm == 0.0:
+            self._stop(EndReason.END, f"End reached at t = {k * ts:.2f} s", k + 1)
+            return False
+        if flags & OUTSIDE_ENVELOPE:
+            reason, text = _envelope_breach(np.array(xs), self._reference, self._run, self._settings.envelope)
+            self._stop(reason, f"{text} at t = {k * ts:.2f} s", k + 1)
+            return False
+        offset = self._offset
+        safe_landing = self._safe_landing
+        if not safe_landing:
+            safe_landing = self._safe_landing = health_step(
+                self._health, health_state, xc, out, offset, self._omega_nom, commanded, delivered
+            )
+            if safe_landing:
+                self._safe_landing_t = k * ts
+        report = _new(VehicleReport, (
+            m_a, xc[_X], xc[_Y], xc[_Z] + offset, ap.v_n, ap.v_e, ap.v_d, xc[_PSI],
+            xc[_OMEGA] / self._omega_nom, self._contact == 1, height_agl, safe_landing,
+            health_state.cannot_hold,
+        ))
+        if timing is not None:
+            c2 = time.thread_time_ns()
+        fsm = self._fsm
+        aborted = fsm.aborted
+        fsm, out = self._fsm, self._out = fsm_step(fsm, report)
+        # A safe landing's Hover starts where the vehicle is: the autopilot tracks for a tick.
+        self._reset = fsm.aborted and not aborted and out.m0 == HOVER_MODE
+        if timing is not None:
+            timing.append((c1 - c0 + time.thread_time_ns() - c2) / 1000.0)
+        # Skids that met the ground in this tick report it, though the rotor may have lifted the
+        # vehicle the plant set down by up to a millimetre before the tick's end.
+        self._contact = 1 if flags & (ON_GROUND | TOUCHDOWN) else 0
+        if k + 1 == self._rows:
+            limit = f"End not reached within the time limit of {self._limit:.1f} s"
+            self._stop(EndReason.TIME_LIMIT, limit, k + 1)
+            return False
+        return True
+
+    def run(self) -> None:
+        """Step until the run ends."""
+        step = self.step
+        while step():
+            pass
+
+    def finish(self, pacing: Pacing | None = None) -> Flight:
+        """The :class:`Flight` of the ticks flown, with ``pacing``'s figures when it was paced; a run
+        stopped before its end ends ``INTERRUPTED``."""
+        if self._end is None:
+            self._stop(EndReason.INTERRUPTED, f"interrupted at t = {self.time_s:.2f} s", self.k)
+        end, detail, n, ts = self._end, self.detail, self._n, self.ts
+        settings, fsm = self._settings, self._fsm
+        table = self._table[:n]
+        table[:, 0] = np.arange(n) * ts
+        table[:, WIND_START:] = self._wind[:n]
+        meta = _meta(self._plan, settings, self._offset, self._limit)
+        meta.update(end_reason=end.value, end_detail=detail, events=[str(e).strip() for e in fsm.events])
+        if settings.faults.active:
+            meta["faults"] = settings.faults.describe()
+        if self._safe_landing:
+            meta["safe_landing"] = {"t_s": self._safe_landing_t, "reason": self._safe_landing}
+        estimate = None
+        if self._estimator is not None:
+            meta.update(self._estimator.meta())
+            estimate = self._estimator.table[:n]
+        speeds = touchdown_speeds_mps(FlightLog(table, meta))
+        if speeds is not None:
+            meta["touchdown"] = {"sink_mps": speeds[0], "ground_speed_mps": speeds[1]}
+            reason = hard_touchdown(speeds)
+            if reason and end is EndReason.END:
+                detail = f"{detail}, after a {reason}"
+        flight = Flight(FlightLog(table, meta, estimate), fsm.events, end, detail, pacing)
+        flight.log.meta.update(completed=flight.completed, states=list(flight.states))
+        return flight
+
+
+class Pacer:
+    """Paces a :class:`Simulation` at wall-clock T_s (§7.4): after each tick, sleeps to the next
+    deadline, or counts the deadline missed."""
+
+    def __init__(self, simulation: Simulation) -> None:
+        self.simulation = simulation
+        self.late_s: list[float] = []
+        self.wall0 = time.perf_counter()
+
+    def step(self) -> bool:
+        """One tick of the simulation, then the wait for its deadline; False once the run has ended."""
+        simulation = self.simulation
+        if not simulation.step():
+            return False
+        late = time.perf_counter() - (self.wall0 + simulation.k * simulation.ts)
+        if late > 0.0:
+            self.late_s.append(late)
+        else:
+            time.sleep(-late)
+        return True
+
+    def pacing(self) -> Pacing:
+        """The run's figures so far."""
+        samples = self.simulation.control_us or []
+        wall = time.perf_counter() - self.wall0
+        ordered = sorted(samples) or [0.0]
+        return Pacing(
+            ticks=len(samples),
+            control_cpu_share=sum(samples) * 1e-6 / wall if wall > 0.0 else 0.0,
+            control_us_median=ordered[len(ordered) // 2],
+            control_us_max=ordered[-1],
+            missed_deadlines=len(self.late_s),
+            worst_late_ms=1000.0 * max(self.late_s, default=0.0),
+        )
 
 
 def fly(
@@ -312,187 +648,11 @@ def fly(
     The same plan, settings and parameters give a bit-identical log. ``realtime`` paces every
     tick at wall-clock T_s and measures the FSM + autopilot's CPU share (§7.4).
     """
-    settings = settings or SimSettings()
-    packaged_config, packaged_params = _packaged_models()
-    config = autopilot or packaged_config
-    p = prm.to_array(params or packaged_params)
-    ts = settings.fsm.ts_s
-    if config.h_s != ts:
-        raise SimError(f"sample time: autopilot {config.h_s} s, FSM {ts} s; they must be the same")
-    offset = -st.rest_z(p)
-    omega_nom = float(p[prm.OMEGA_NOM])
-    limit = time_limit_s(plan, settings)
-    rows = math.floor(limit / ts + 1e-9) + 1
-    wind = wind_series(TurningWind(speed_mps=settings.wind_mps), limit, ts, settings.seed).ned_mps
-    # Fault points (sim/faults.py, docs/faults.md): each is None without its fault, and the tick
-    # then runs exactly as without faults.
-    faults = settings.faults
-    gusts = flt.disturbance(faults, rows, ts, settings.seed)
-    if gusts is not None:
-        wind = wind + gusts
-    wind = np.ascontiguousarray(wind, dtype=np.float64)  # the compiled tick's argument types
-    servos, servo_state = flt.actuators(faults, ts), flt.ActuatorState()
-    sensor_errors = flt.sensing(faults, rows, settings.seed, ts)
-    p_lost = flt.plant_params(faults, p)
-    k_lost = flt.tick_of(faults.power_loss.start_s, ts) if faults.power_loss is not None else rows
-    health, health_state = settings.health, HealthState(settings.health, ts)
-    safe_landing, safe_landing_t = "", math.nan
-    table = empty_table(rows)
-    m_a_at = manual_switch(settings, rows, ts).tolist()
-    substeps = settings.substeps
-    envelope = settings.envelope
-    tilt = envelope.max_tilt_rad
-    speed_sq, distance_sq = envelope.max_speed_mps**2, envelope.max_distance_m**2
-    pilot = settings.pilot
-
-    fsm = initial_state(plan, settings.fsm)
-    out = fsm.outputs
-    x = st.ground_state(p, out.x, out.y, psi_rad=out.psi)
-    estimator = start_estimator(
-        settings.estimator, settings.seed, p, ts, settings.fsm.ground_time_s, rows, offset
-    )
-    ap = AutopilotState(config, out.m0)
-    # The autopilot's arrays are updated in place, never replaced: the tick passes them as locals.
-    pids, gains, limits, constants, ap_out = ap.pids, ap.gains, ap.limits, ap.constants, ap.out
-    controls = np.zeros(st.N_CONTROLS)
-    controls_buffer = memoryview(controls).cast("B")
-    stick_format = struct.Struct(f"={st.THR + 1}d")
-    contact = 1
-    sticks_man: Sticks | None = None
-    end, detail = EndReason.TIME_LIMIT, f"End not reached within the time limit of {limit:.1f} s"
-    pacing_samples: list[float] | None = [] if realtime else None
-    late_s: list[float] = []
-    wall0 = time.perf_counter()
-    fused = servos is None and pacing_samples is None
-    flags = 0
-    reset = False
-    k = 0
-    for k in range(rows):
-        # Δ_k as locals: the tick reads it some 25 times, a named-tuple field lookup each.
-        x_fsm, y_fsm, z_fsm, vx_fsm, vy_fsm, vz_fsm, psi_fsm, m0 = out
-        xs = x.tolist()
-        if flags & NOT_FINITE:
-            bad = [st.STATE_NAMES[j] for j, value in enumerate(xs) if not math.isfinite(value)]
-            end, detail = EndReason.NOT_FINITE, f"state not finite at t = {k * ts:.2f} s ({', '.join(bad)})"
-            break
-        # Estimator hook (issue 9, sim/estimator.py): the FSM and the autopilot see xc, the plant,
-        # the safety monitor and the log keep the true xs. Without an estimator xc is xs.
-        xc, height_agl = xs, math.nan
-        if estimator is not None:
-            xc, height_agl = estimator.see(k, x, xs, controls, wind[k - 1 if k else 0], out.m0)
-        if sensor_errors is not None:
-            xc = flt.sense(sensor_errors, xc, k)  # fault point: sensor noise and bias
-        m_a = m_a_at[k]
-        if m_a == 1:
-            sticks_man = None
-        elif pilot is not None:
-            sticks_man = pilot_sticks(pilot, k * ts)
-        elif sticks_man is None:
-            sticks_man = ap.applied()  # the pilot takes over holding the sticks where they were
-        if pacing_samples is not None:
-            c0 = time.thread_time_ns()
-        held = begin_tick(config, ap, psi_fsm, vz_fsm, m0, m_a, sticks_man, health_state.stuck, reset)
-        seen = x if xc is xs else np.asarray(xc, dtype=np.float64)
-        plant_params = p if k < k_lost else p_lost
-        commanded = delivered = None
-        # The cascade, row k, the envelope check and the plant's tick (sim/tick.py): x(t_k+1) is
-        # not read before the next tick, the rest of this one works on xs and xc.
-        if fused:
-            flags = _control_and_advance(
-                pids, gains, limits, constants, seen, ap.psi_fsm, ap.v_d_fsm, ap.hold, *held, table, k, m0,
-                m_a, contact, x_fsm, y_fsm, z_fsm, vx_fsm, vy_fsm, vz_fsm, psi_fsm, offset, ap_out, tilt,
-                speed_sq, distance_sq, x, controls, wind, ts, substeps, plant_params,
-            )
-            end_tick(ap, psi_fsm, vz_fsm)
-        else:
-            _cascade(
-                pids, gains, limits, constants, seen, x_fsm, y_fsm, z_fsm - offset, vx_fsm, vy_fsm, vz_fsm,
-                psi_fsm, ap.psi_fsm, ap.v_d_fsm, ap.hold, *held, ap_out,
-            )
-            end_tick(ap, psi_fsm, vz_fsm)
-            if pacing_samples is not None:
-                c1 = time.thread_time_ns()
-            if servos is not None:  # fault point: the servos' positions go to the plant
-                commanded = ap.applied()
-                delivered = flt.actuate(servos, servo_state, commanded, k)
-                stick_format.pack_into(controls_buffer, 0, *delivered)
-            flags = _record_and_advance(
-                servos is None, table, k, m0, m_a, contact, x_fsm, y_fsm, z_fsm, vx_fsm, vy_fsm, vz_fsm,
-                psi_fsm, offset, ap_out, tilt, speed_sq, distance_sq, x, controls, wind, ts, substeps,
-                plant_params,
-            )
-        if m0 == END_MODE and vx_fsm == 0.0 and vy_fsm == 0.0 and vz_fsm == 0.0:
-            end, detail = EndReason.END, f"End reached at t = {k * ts:.2f} s"
-            break
-        if flags & OUTSIDE_ENVELOPE:
-            reason, text = _envelope_breach(xs, out, offset, envelope)
-            end, detail = reason, f"{text} at t = {k * ts:.2f} s"
-            break
-        if not safe_landing:
-            safe_landing = health_step(
-                health, health_state, xc, out, offset, omega_nom, commanded, delivered
-            )
-            if safe_landing:
-                safe_landing_t = k * ts
-        report = _new(VehicleReport, (
-            m_a, xc[_X], xc[_Y], xc[_Z] + offset, ap.v_n, ap.v_e, ap.v_d, xc[_PSI], xc[_OMEGA] / omega_nom,
-            contact == 1, height_agl, safe_landing, health_state.cannot_hold,
-        ))
-        if pacing_samples is not None:
-            c2 = time.thread_time_ns()
-        aborted = fsm.aborted
-        fsm, out = fsm_step(fsm, report)
-        # A safe landing's Hover starts where the vehicle is: the autopilot tracks for a tick.
-        reset = fsm.aborted and not aborted and out.m0 == HOVER_MODE
-        if pacing_samples is not None:
-            pacing_samples.append((c1 - c0 + time.thread_time_ns() - c2) / 1000.0)
-        # Skids that met the ground in this tick report it, though the rotor may have lifted the
-        # vehicle the plant set down by up to a millimetre before the tick's end.
-        contact = 1 if flags & (ON_GROUND | TOUCHDOWN) else 0
-        if pacing_samples is not None:
-            late = time.perf_counter() - (wall0 + (k + 1) * ts)
-            if late > 0.0:
-                late_s.append(late)
-            else:
-                time.sleep(-late)
-    n = k + 1
-    if end is EndReason.NOT_FINITE:
-        n = k
-    table = table[:n]
-    table[:, 0] = np.arange(n) * ts
-    table[:, WIND_START:] = wind[:n]
-    meta = _meta(plan, settings, offset, limit)
-    meta.update(end_reason=end.value, end_detail=detail, events=[str(e).strip() for e in fsm.events])
-    if faults.active:
-        meta["faults"] = faults.describe()
-    if safe_landing:
-        meta["safe_landing"] = {"t_s": safe_landing_t, "reason": safe_landing}
-    pacing = _pacing(pacing_samples, late_s, wall0)
-    estimate = None
-    if estimator is not None:
-        meta.update(estimator.meta())
-        estimate = estimator.table[:n]
-    speeds = touchdown_speeds_mps(FlightLog(table, meta))
-    if speeds is not None:
-        meta["touchdown"] = {"sink_mps": speeds[0], "ground_speed_mps": speeds[1]}
-        reason = hard_touchdown(speeds)
-        if reason and end is EndReason.END:
-            detail = f"{detail}, after a {reason}"
-    flight = Flight(FlightLog(table, meta, estimate), fsm.events, end, detail, pacing)
-    flight.log.meta.update(completed=flight.completed, states=list(flight.states))
-    return flight
-
-
-def _pacing(samples: list[float] | None, late_s: list[float], wall0: float) -> Pacing | None:
-    if samples is None:
-        return None
-    wall = time.perf_counter() - wall0
-    ordered = sorted(samples) or [0.0]
-    return Pacing(
-        ticks=len(samples),
-        control_cpu_share=sum(samples) * 1e-6 / wall if wall > 0.0 else 0.0,
-        control_us_median=ordered[len(ordered) // 2],
-        control_us_max=ordered[-1],
-        missed_deadlines=len(late_s),
-        worst_late_ms=1000.0 * max(late_s, default=0.0),
-    )
+    simulation = Simulation(plan, settings, autopilot, params, timed=realtime)
+    if not realtime:
+        simulation.run()
+        return simulation.finish()
+    pacer = Pacer(simulation)
+    while pacer.step():
+        pass
+    return simulation.finish(pacer.pacing())

@@ -12,13 +12,18 @@ arithmetic and copying:
    checked to be finite (``NOT_FINITE``; the loop stops at the next tick, before using it).
 
 :func:`control_and_advance` is the whole of it, for the loop without actuator faults; with them
-(or paced at wall-clock time, to measure the cascade alone) the loop calls the cascade, puts the
-servos' positions into the control vector itself, and calls :func:`record_and_advance`.
+(or with the cascade timed alone) the loop calls :func:`control`, puts the servos' positions into
+the control vector itself, and calls :func:`record_and_advance`.
+
+The inputs come packed in three arrays besides the autopilot's, the plant's and the log's:
+``reference`` (Δ_k and what the cascade holds, ``REF_*``), ``counters`` (k, m_a, contact, the hold
+mode, the sub-steps, ``C_*``) and ``run`` (the c.g. offset, the envelope, T_s, ``RUN_*``); the
+loop writes the per-tick entries with one ``struct`` call each.
 
 Why compiled: every crossing from Python into numba costs ≈ 0.3 µs plus ≈ 0.1 µs per array and
-≈ 0.02 µs per number passed, and packing the log row from Python ≈ 1.4 µs; the tick has 20 µs
-in all at 1,000× real time (issue 5). The arithmetic is the plain-Python tick's (no fastmath
-here; the cascade and the plant keep their own settings), so the log is the same, bit for bit.
+≈ 0.02 µs per number passed, and packing the log row from Python ≈ 1.4 µs, where the whole tick
+has 20 µs at 1,000× real time. The arithmetic is the plain-Python tick's (no fastmath here; the
+cascade and the plant keep their own settings), so the log is the same, bit for bit.
 """
 
 from __future__ import annotations
@@ -41,47 +46,80 @@ M0, M_A, CONTACT = INDEX["m0"], INDEX["m_a"], INDEX["contact"]
 X_FSM, PHI_REF, THETA_REF = INDEX["x_fsm"], INDEX["phi_ref"], INDEX["theta_ref"]
 N_STICKS = OUT_THR + 1
 
-_RECORD_ARGUMENTS = (
-    "float64[:, ::1], int64, int64, int64, int64, " + "float64, " * 8 + "float64[::1], " + "float64, " * 3
-    + "float64[::1], float64[::1], float64[:, ::1], float64, int64, float64[::1]"
-)
-"""table, k, m₀, m_a, contact, Δ_k (7) and the reference offset, out, the envelope (3), x,
-controls, the wind series, T_s, sub-steps, plant parameters."""
+# The tick's three packed inputs. ``reference`` (float64, written every tick): Δ_k, then what
+# the cascade holds and feeds forward.
+REF_X, REF_Y, REF_Z, REF_VX, REF_VY, REF_VZ, REF_PSI, REF_M0 = range(8)
+"""Δ_k: x_fsm, y_fsm, z_fsm (skids), v_fsm, ψ_fsm and m₀."""
+REF_PSI_LAST, REF_V_D_LAST = 8, 9
+"""The previous tick's ψ_fsm and v_fsm,d (the heading-rate and climb-acceleration feed-forward)."""
+REF_HELD = 10
+"""The five sticks the cascade holds (``control.autopilot.begin_tick``), δ_col … δ_t."""
+REFERENCE_SIZE = REF_HELD + N_STICKS
+# ``counters`` (int64): the tick's integers, then the run's.
+C_K, C_M_A, C_CONTACT, C_HOLD = range(4)
+"""k, m_a, the skids' contact at t_k and the cascade's hold mode: written every tick."""
+C_SUBSTEPS, C_COPY_STICKS = 4, 5
+"""RK4 sub-steps per tick; 1: δ_k goes from ``out`` into ``controls``, 0: the caller has put the
+servos' positions there. Fixed for a run."""
+COUNTERS_SIZE = 6
+# ``run`` (float64, fixed for a run).
+RUN_OFFSET, RUN_MAX_TILT, RUN_MAX_SPEED_SQ, RUN_MAX_DISTANCE_SQ, RUN_TS = range(5)
+"""The c.g.'s height above the skids, the envelope (tilt, speed², distance²) and T_s."""
+RUN_SIZE = 5
+
+INSIDE, ATTITUDE, SPEED, DISTANCE = range(4)
+"""What :func:`envelope_breach` finds: inside, or the first limit left."""
+
+_STATE = "float64[::1]"
+_ARRAY = "float64[:, ::1]"
+_TAIL = f"{_ARRAY}, {_STATE}, int64[::1], {_STATE}, {_STATE}, {_STATE}, {_STATE}, {_ARRAY}, {_STATE}"
+"""table, reference, counters, run, out, x, controls, the wind series, plant parameters."""
+_AUTOPILOT = f"{_ARRAY}, {_ARRAY}, {_ARRAY}, {_STATE}, {_STATE}"
+"""The autopilot's pids, gains, limits, constants, and the state it sees."""
 
 
-@njit("int64(boolean, " + _RECORD_ARGUMENTS + ")", cache=True)
-def record_and_advance(
-    copy_sticks, table, k, m0, m_a, contact, x_fsm, y_fsm, z_fsm, vx_fsm, vy_fsm, vz_fsm, psi_fsm, offset,
-    out, max_tilt, max_speed_sq, max_distance_sq, x, controls, wind_ned, dt, substeps, params,
-):
+@njit(f"int64({_STATE}, {_STATE}, {_STATE})", cache=True)
+def envelope_breach(x, reference, run):
+    """The simulator's envelope (``sim.loop.Envelope``): the first of its limits that the plant
+    state ``x`` has left, tilt (|φ| or |θ|), speed |(u, v, w)|, distance from Δ_k's point; or
+    INSIDE."""
+    tilt = run[RUN_MAX_TILT]
+    phi, theta = x[st.PHI], x[st.THETA]
+    if phi > tilt or phi < -tilt or theta > tilt or theta < -tilt:
+        return ATTITUDE
+    if x[st.U] * x[st.U] + x[st.V] * x[st.V] + x[st.W] * x[st.W] > run[RUN_MAX_SPEED_SQ]:
+        return SPEED
+    dx, dy = x[st.X] - reference[REF_X], x[st.Y] - reference[REF_Y]
+    dz = x[st.Z] + run[RUN_OFFSET] - reference[REF_Z]
+    if dx * dx + dy * dy + dz * dz > run[RUN_MAX_DISTANCE_SQ]:
+        return DISTANCE
+    return INSIDE
+
+
+@njit(f"int64({_TAIL})", cache=True)
+def record_and_advance(table, reference, counters, run, out, x, controls, wind_ned, params):
     """Steps 2–4 of the module docstring; returns ``plant.integrate``'s flags with this module's.
 
-    Δ_k is in the mission's frame (skids), x in the plant's (c.g.): ``offset`` is the c.g.'s
-    height above the skids. With ``copy_sticks`` δ_k goes from ``out`` into ``controls``;
-    without, the caller has put the servos' positions there. The row logs what the plant gets.
+    Δ_k is in the mission's frame (skids), x in the plant's (c.g.): ``run[RUN_OFFSET]`` is the
+    c.g.'s height above the skids. The row logs what the plant gets.
     """
-    if copy_sticks:
+    if counters[C_COPY_STICKS]:
         for j in range(N_STICKS):
             controls[j] = out[j]
+    k = counters[C_K]
     row = table[k]
-    row[M0], row[M_A], row[CONTACT] = m0, m_a, contact
-    row[X_FSM], row[X_FSM + 1], row[X_FSM + 2] = x_fsm, y_fsm, z_fsm
-    row[X_FSM + 3], row[X_FSM + 4], row[X_FSM + 5], row[X_FSM + 6] = vx_fsm, vy_fsm, vz_fsm, psi_fsm
+    row[M0], row[M_A], row[CONTACT] = reference[REF_M0], counters[C_M_A], counters[C_CONTACT]
+    for j in range(REF_M0):
+        row[X_FSM + j] = reference[j]
     row[PHI_REF], row[THETA_REF] = out[OUT_PHI_REF], out[OUT_THETA_REF]
     for j in range(x.shape[0]):
         row[STATE_START + j] = x[j]
     for j in range(N_STICKS):
         row[INPUT_START + j] = controls[j]
     flags = 0
-    phi, theta = x[st.PHI], x[st.THETA]
-    dx, dy, dz = x[st.X] - x_fsm, x[st.Y] - y_fsm, x[st.Z] + offset - z_fsm
-    if (
-        phi > max_tilt or phi < -max_tilt or theta > max_tilt or theta < -max_tilt
-        or x[st.U] * x[st.U] + x[st.V] * x[st.V] + x[st.W] * x[st.W] > max_speed_sq
-        or dx * dx + dy * dy + dz * dz > max_distance_sq
-    ):
+    if envelope_breach(x, reference, run) != INSIDE:
         flags |= OUTSIDE_ENVELOPE
-    flags |= advance_tick(x, controls, wind_ned[k], dt, substeps, params)
+    flags |= advance_tick(x, controls, wind_ned[k], run[RUN_TS], counters[C_SUBSTEPS], params)
     for j in range(x.shape[0]):
         if not math.isfinite(x[j]):
             flags |= NOT_FINITE
@@ -89,23 +127,23 @@ def record_and_advance(
     return flags
 
 
-@njit(
-    "int64(float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[::1], float64[::1], float64, float64, "
-    "int64, " + "float64, " * 5 + _RECORD_ARGUMENTS + ")",
-    cache=True,
-)
-def control_and_advance(
-    pids, gains, limits, constants, xc, psi_fsm_last, v_d_fsm_last, hold, hold_col, hold_lon, hold_lat,
-    hold_ped, hold_t, table, k, m0, m_a, contact, x_fsm, y_fsm, z_fsm, vx_fsm, vy_fsm, vz_fsm, psi_fsm,
-    offset, out, max_tilt, max_speed_sq, max_distance_sq, x, controls, wind_ned, dt, substeps, params,
-):
-    """Steps 1–4: the cascade on ``xc`` (the state the autopilot sees; its arguments as
-    ``control.autopilot.cascade`` takes them), then :func:`record_and_advance`."""
+@njit(f"void({_AUTOPILOT}, {_STATE}, int64[::1], {_STATE}, {_STATE})", cache=True)
+def control(pids, gains, limits, constants, xc, reference, counters, run, out):
+    """Step 1: the cascade (``control.autopilot.cascade``) on ``xc``, the state the autopilot sees,
+    with Δ_k moved from the skids to the c.g.; writes ``out``."""
     cascade(
-        pids, gains, limits, constants, xc, x_fsm, y_fsm, z_fsm - offset, vx_fsm, vy_fsm, vz_fsm, psi_fsm,
-        psi_fsm_last, v_d_fsm_last, hold, hold_col, hold_lon, hold_lat, hold_ped, hold_t, out,
+        pids, gains, limits, constants, xc, reference[REF_X], reference[REF_Y],
+        reference[REF_Z] - run[RUN_OFFSET], reference[REF_VX], reference[REF_VY], reference[REF_VZ],
+        reference[REF_PSI], reference[REF_PSI_LAST], reference[REF_V_D_LAST], counters[C_HOLD],
+        reference[REF_HELD], reference[REF_HELD + 1], reference[REF_HELD + 2], reference[REF_HELD + 3],
+        reference[REF_HELD + 4], out,
     )
-    return record_and_advance(
-        True, table, k, m0, m_a, contact, x_fsm, y_fsm, z_fsm, vx_fsm, vy_fsm, vz_fsm, psi_fsm, offset, out,
-        max_tilt, max_speed_sq, max_distance_sq, x, controls, wind_ned, dt, substeps, params,
-    )
+
+
+@njit(f"int64({_AUTOPILOT}, {_TAIL})", cache=True)
+def control_and_advance(
+    pids, gains, limits, constants, xc, table, reference, counters, run, out, x, controls, wind_ned, params
+):
+    """Steps 1–4: :func:`control`, then :func:`record_and_advance`."""
+    control(pids, gains, limits, constants, xc, reference, counters, run, out)
+    return record_and_advance(table, reference, counters, run, out, x, controls, wind_ned, params)
