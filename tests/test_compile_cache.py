@@ -1,8 +1,18 @@
-"""The compile cache is dropped when any source compiled code depends on changes, and only then."""
+"""The compile cache is dropped when any source compiled code depends on changes, and only then; the
+check runs when a compiled layer is first imported, not at ``import smoothflight``."""
 
 from __future__ import annotations
 
-from smoothflight.compile_cache import cache_files, refresh, source_digest
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import smoothflight
+from smoothflight.compile_cache import COMPILE_S, COMPILING, cache_files, prepare, refresh, source_digest
 
 
 def _package(tmp_path):
@@ -44,3 +54,48 @@ def test_a_cache_folder_of_the_users_own_is_left_alone(tmp_path, monkeypatch):
     _cached(package)
     assert not refresh(package, stamp)
     assert len(cache_files(package)) == 2 and not stamp.exists()
+
+
+def test_numba_is_about_to_compile_when_the_caches_are_stale_or_missing(tmp_path, monkeypatch):
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    package, stamp = _package(tmp_path), tmp_path / "stamp"
+    assert prepare(package, stamp)  # no cache yet: cold
+    _cached(package)
+    assert not prepare(package, stamp)  # built from these sources
+    (package / "plant" / "dynamics.py").write_text("K = 3\n")
+    assert prepare(package, stamp)  # stale, and deleted
+    assert cache_files(package) == []
+
+
+def _copy_of_the_package(tmp_path):
+    """The package's sources in a folder of their own, with a stale numba cache file."""
+    source = Path(smoothflight.__file__).resolve().parent
+    copy = tmp_path / "smoothflight"
+    shutil.copytree(source, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    stale = copy / "fsm" / "__pycache__" / "step.segment_tick-1.py311.nbi"
+    stale.parent.mkdir()
+    stale.write_bytes(b"stale")
+    return stale
+
+
+def _python(tmp_path, code):
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+    # Without the JIT the layers import without compiling: what is tested is the cache check.
+    env.update(PYTHONPATH=str(tmp_path), NUMBA_DISABLE_JIT="1")
+    return subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True, cwd=tmp_path
+    )
+
+
+def test_importing_the_package_deletes_no_files_and_says_nothing(tmp_path):
+    stale = _copy_of_the_package(tmp_path)
+    done = _python(tmp_path, "import smoothflight, smoothflight.errors, smoothflight.trajectory.plan")
+    assert stale.exists() and done.stderr == ""
+
+
+@pytest.mark.parametrize("layer", ["plant", "control", "fsm", "sim", "bench"])
+def test_the_first_compiled_layer_imported_checks_the_cache_and_says_numba_will_compile(tmp_path, layer):
+    stale = _copy_of_the_package(tmp_path)
+    done = _python(tmp_path, f"import smoothflight.{layer}")
+    assert not stale.exists()
+    assert done.stderr.splitlines() == [COMPILING.format(COMPILE_S)]

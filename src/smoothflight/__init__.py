@@ -5,8 +5,3 @@ simulator, experiments and the command line on top.
 """
 
 __version__ = "0.1.0"
-
-from smoothflight import compile_cache as _compile_cache
-
-# Before any compiled module is imported: numba must not load a cache built from other sources.
-_compile_cache.refresh()

@@ -4,9 +4,12 @@ numba re-checks a cached function against its own file only (modification time a
 function compiled into another one — the derivative into the RK4 step, the cascade and the plant
 into the closed loop's tick, the heading into the FSM's segment step — and the module constants
 they read (state indices, log columns, v_ε) are frozen into the caller's cache: edit them, and
-the caller keeps running the old code, silently. So at import the package hashes the source of
-the layers with compiled code (``COMPILED_LAYERS``); when the hash differs from the one the caches
-were built from, it deletes the package's cache files and numba compiles afresh (≈ 15 s).
+the caller keeps running the old code, silently. So before the first module with compiled code
+loads (each compiled layer's ``__init__`` calls :func:`ensure`; ``import smoothflight`` alone
+touches nothing), the package hashes the source of the layers with compiled code
+(``COMPILED_LAYERS``); when the hash differs from the one the caches were built from, it deletes
+the package's cache files, and numba compiles afresh. When numba is about to compile (those
+caches stale, or none yet), one line on stderr says so and how long it takes.
 
 Only the default cache, ``__pycache__`` beside the sources, is managed (a developer's checkout);
 with ``NUMBA_CACHE_DIR`` set, or a package folder that cannot be written, nothing is done.
@@ -16,6 +19,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import sys
 from pathlib import Path
 
 from smoothflight.atomic import atomic_write_text
@@ -25,6 +29,10 @@ PACKAGE_DIR = Path(__file__).resolve().parent
 COMPILED_LAYERS = ("mission.py", "native.py", "plant", "control", "fsm", "sim", "bench")
 """The package's modules with compiled code, and those whose constants compiled code reads."""
 STAMP = PACKAGE_DIR / "__pycache__" / "numba-sources.sha256"
+COMPILING = "smoothflight: compiling the numerical code with numba (no up-to-date cache); about {} s, once"
+COMPILE_S = 40
+"""What a cold compile of every compiled layer took, rounded up (docs/sim.md)."""
+_ensured = False
 
 
 def tree_digest(package_dir: Path, layers: tuple[str, ...], suffixes: tuple[str, ...]) -> str:
@@ -69,3 +77,21 @@ def refresh(package_dir: Path = PACKAGE_DIR, stamp: Path = STAMP) -> bool:
     except (OSError, OutputError):
         return False
     return bool(stale)
+
+
+def prepare(package_dir: Path = PACKAGE_DIR, stamp: Path = STAMP) -> bool:
+    """:func:`refresh`; True when numba is about to compile: the caches were stale, or there are none."""
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return False
+    return refresh(package_dir, stamp) or not cache_files(package_dir)
+
+
+def ensure() -> None:
+    """Once per process, before a compiled module loads: :func:`prepare` the package's cache, and
+    say on stderr when numba is about to compile."""
+    global _ensured
+    if _ensured:
+        return
+    _ensured = True
+    if prepare():
+        print(COMPILING.format(COMPILE_S), file=sys.stderr, flush=True)

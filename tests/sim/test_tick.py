@@ -13,9 +13,15 @@ from smoothflight.control.gains import load_config
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
 from smoothflight.plant.integrate import ON_GROUND, step
-from smoothflight.sim.log import COLUMNS, INDEX, empty_table
 from smoothflight.sim import tick
-from smoothflight.sim.tick import NOT_FINITE, OUTSIDE_ENVELOPE, control, control_and_advance, record_and_advance
+from smoothflight.sim.log import COLUMNS, INDEX, empty_table
+from smoothflight.sim.tick import (
+    NOT_FINITE,
+    OUTSIDE_ENVELOPE,
+    control,
+    control_and_advance,
+    record_and_advance,
+)
 
 TS, SUBSTEPS = 0.02, 4
 OFFSET = 0.2
@@ -50,9 +56,8 @@ def packed(ref, m0=4, k=1, m_a=1, contact=0, copy=True, hold=0, held=(0.0,) * 5,
     counters[[tick.C_K, tick.C_M_A, tick.C_CONTACT, tick.C_HOLD]] = (k, m_a, contact, hold)
     counters[[tick.C_SUBSTEPS, tick.C_COPY_STICKS]] = (SUBSTEPS, copy)
     run = np.zeros(tick.RUN_SIZE)
-    run[[tick.RUN_OFFSET, tick.RUN_MAX_TILT, tick.RUN_MAX_SPEED_SQ, tick.RUN_MAX_DISTANCE_SQ, tick.RUN_TS]] = (
-        OFFSET, *LOOSE, TS
-    )
+    run[[tick.RUN_MAX_TILT, tick.RUN_MAX_SPEED_SQ, tick.RUN_MAX_DISTANCE_SQ]] = LOOSE
+    run[[tick.RUN_OFFSET, tick.RUN_TS]] = (OFFSET, TS)
     return reference, counters, run
 
 

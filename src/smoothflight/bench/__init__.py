@@ -10,6 +10,8 @@ import importlib
 import os
 import platform
 
+from smoothflight import numba_ready  # noqa: F401  (numba's cache checked before this layer compiles)
+
 LAYERS = ("trajectory", "fsm", "plant", "control", "sim", "estimation")
 """Modules ``smoothflight.bench.<layer>``, measured in this order when present."""
 

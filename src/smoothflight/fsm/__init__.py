@@ -5,6 +5,7 @@ A client (the simulator, a flight computer) builds ``initial_state(plan, config)
 See docs/fsm.md.
 """
 
+from smoothflight import numba_ready  # noqa: F401  (numba's cache checked before this layer compiles)
 from smoothflight.fsm.config import FsmConfig, FsmConfigError
 from smoothflight.fsm.modes import Mode
 from smoothflight.fsm.signals import Event, Outputs, VehicleReport

@@ -4,3 +4,5 @@ compiled derivative and RK4 integrator with ground contact, trim, linearisation 
 Modules: ``params`` (vehicle data), ``state`` (vector layouts), ``dynamics`` (ẋ), ``integrate``
 (``step``), ``trim`` (trim, linearise), ``wind`` (wind models); docs/plant.md describes the API.
 """
+
+from smoothflight import numba_ready  # noqa: F401  (numba's cache checked before this layer compiles)
