@@ -12,7 +12,7 @@ from smoothflight.control.manual import Sticks, hold
 from smoothflight.fsm import FsmConfig, Mode
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
-from smoothflight.sim.loop import EndReason, Envelope, SimError, SimSettings, fly, time_limit_s
+from smoothflight.sim.loop import EndReason, Envelope, SimError, SimSettings, Simulation, fly, time_limit_s
 from smoothflight.sim.metrics import flight_metrics
 from tests.sim.flights import flight_of, plan_of
 
@@ -181,3 +181,46 @@ def test_a_paced_run_flies_the_same_log_through_the_split_tick(monkeypatch):
     assert pacing.ticks == len(paced.log) - 1  # the last tick ends at End, before the FSM runs
     assert 0.0 < pacing.control_us_median <= pacing.control_us_max
     assert 0.0 < pacing.control_cpu_share < 1.0
+
+
+def test_a_simulation_stepped_from_outside_flies_what_fly_flies_and_shows_each_tick():
+    """Between ticks the simulation shows x at ``time_s`` (the next log row's state) and the
+    reference the next tick flies on (that row's Δ)."""
+    plan = plan_of("line-1", "sr")
+    whole = fly(plan, SimSettings(seed=2))
+    log = whole.log
+    simulation = Simulation(plan, SimSettings(seed=2))
+    assert (simulation.time_s, simulation.mode) == (0.0, Mode.OFF)
+    assert simulation.end is None and not simulation.ended
+    k = 0
+    while True:
+        assert simulation.time_s == pytest.approx(log["t"][k], abs=1e-12)
+        assert simulation.state.tobytes() == log.states[k].tobytes()
+        reference = simulation.reference
+        assert (reference.x, reference.y, reference.z, reference.psi) == (
+            log["x_fsm"][k], log["y_fsm"][k], log["z_fsm"][k], log["psi_fsm"][k]
+        )
+        assert simulation.mode == Mode(int(log["m0"][k]))
+        going = simulation.step()
+        k += 1
+        if not going:
+            break
+        assert not simulation.ended
+    assert k == len(log) and simulation.ended and simulation.end is whole.end is EndReason.END
+    assert not simulation.step()  # an ended run flies no more ticks
+    flight = simulation.finish()
+    assert flight.log.data.tobytes() == log.data.tobytes()
+    assert flight.log.meta == log.meta and flight.events == whole.events and flight.detail == whole.detail
+
+
+def test_a_simulation_finished_before_its_end_is_interrupted_with_the_ticks_flown():
+    plan = plan_of("hover")
+    whole = fly(plan)
+    simulation = Simulation(plan)
+    for _ in range(400):
+        simulation.step()
+    flight = simulation.finish()
+    assert flight.end is EndReason.INTERRUPTED and not flight.completed
+    assert flight.detail == "interrupted at t = 8.00 s" and flight.log.meta["end_reason"] == "interrupted"
+    assert len(flight.log) == 400
+    assert flight.log.data.tobytes() == whole.log.data[:400].tobytes()

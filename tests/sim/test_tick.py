@@ -46,27 +46,26 @@ def reference_of(x):
 
 
 def packed(ref, m0=4, k=1, m_a=1, contact=0, copy=True, hold=0, held=(0.0,) * 5, last=(0.0, 0.0)):
-    """The tick's ``reference``, ``counters`` and ``run`` arrays, entry by entry."""
+    """The tick's ``reference`` and ``run`` arrays, entry by entry."""
     reference = np.zeros(tick.REFERENCE_SIZE)
     reference[[tick.REF_X, tick.REF_Y, tick.REF_Z, tick.REF_VX, tick.REF_VY, tick.REF_VZ, tick.REF_PSI]] = ref
     reference[tick.REF_M0] = m0
     reference[[tick.REF_PSI_LAST, tick.REF_V_D_LAST]] = last
     reference[tick.REF_HELD:tick.REF_HELD + 5] = held
-    counters = np.zeros(tick.COUNTERS_SIZE, dtype=np.int64)
-    counters[[tick.C_K, tick.C_M_A, tick.C_CONTACT, tick.C_HOLD]] = (k, m_a, contact, hold)
-    counters[[tick.C_SUBSTEPS, tick.C_COPY_STICKS]] = (SUBSTEPS, copy)
+    reference[[tick.REF_K, tick.REF_M_A, tick.REF_CONTACT, tick.REF_HOLD]] = (k, m_a, contact, hold)
     run = np.zeros(tick.RUN_SIZE)
     run[[tick.RUN_MAX_TILT, tick.RUN_MAX_SPEED_SQ, tick.RUN_MAX_DISTANCE_SQ]] = LOOSE
     run[[tick.RUN_OFFSET, tick.RUN_TS]] = (OFFSET, TS)
-    return reference, counters, run
+    run[[tick.RUN_SUBSTEPS, tick.RUN_COPY_STICKS]] = (SUBSTEPS, copy)
+    return reference, run
 
 
 def record(params, x, controls, out, table, k=1, copy=True, ref=None, envelope=LOOSE, m0=4, m_a=1, contact=0):
     wind = np.zeros((3, 3))
     wind[k] = (0.7, -0.3, 0.1)
-    reference, counters, run = packed(ref or reference_of(x), m0, k, m_a, contact, copy)
+    reference, run = packed(ref or reference_of(x), m0, k, m_a, contact, copy)
     run[[tick.RUN_MAX_TILT, tick.RUN_MAX_SPEED_SQ, tick.RUN_MAX_DISTANCE_SQ]] = envelope
-    return record_and_advance(table, reference, counters, run, out, x, controls, wind, params)
+    return record_and_advance(table, reference, run, out, x, controls, wind, params)
 
 
 def test_the_row_holds_the_reference_the_state_before_the_tick_and_the_sticks(params):
@@ -162,13 +161,13 @@ def test_the_fused_call_is_the_cascade_then_the_row_and_the_plant(params):
         held = begin_tick(config, ap, ref[6], ref[5], 5, 1, None, None)
         assert ap.hold == FLY
         wind = np.zeros((3, 3))
-        reference, counters, run = packed(ref, 5, hold=ap.hold, held=held, last=(ap.psi_fsm, ap.v_d_fsm))
-        tail = (table, reference, counters, run, ap.out, x, controls, wind, params)
+        reference, run = packed(ref, 5, hold=ap.hold, held=held, last=(ap.psi_fsm, ap.v_d_fsm))
+        tail = (table, reference, run, ap.out, x, controls, wind, params)
         autopilot = (ap.pids, ap.gains, ap.limits, ap.constants, x)
         if fused:
             flags = control_and_advance(*autopilot, *tail)
         else:
-            control(*autopilot, reference, counters, run, ap.out)
+            control(*autopilot, reference, run, ap.out)
             flags = record_and_advance(*tail)
         results.append((flags, x.tobytes(), table.tobytes(), ap.pids.tobytes(), ap.out.tobytes()))
     assert results[0] == results[1]
@@ -187,8 +186,8 @@ def test_the_packed_cascade_is_the_cascade_on_the_skids_reference_moved_to_the_c
         ref = (3.5, -4.25, -9.0, 1.0, -0.5, 0.25, 0.75)
         held = (0.1, 0.2, 0.3, 0.4, 0.5)
         if packed_call:
-            reference, counters, run = packed(ref, 5, hold=hold, held=held, last=(0.7, 0.2))
-            control(ap.pids, ap.gains, ap.limits, ap.constants, x, reference, counters, run, ap.out)
+            reference, run = packed(ref, 5, hold=hold, held=held, last=(0.7, 0.2))
+            control(ap.pids, ap.gains, ap.limits, ap.constants, x, reference, run, ap.out)
         else:
             cascade(
                 ap.pids, ap.gains, ap.limits, ap.constants, x, ref[0], ref[1], ref[2] - OFFSET, *ref[3:7],
@@ -196,3 +195,25 @@ def test_the_packed_cascade_is_the_cascade_on_the_skids_reference_moved_to_the_c
             )
         outs.append((ap.out.tobytes(), ap.pids.tobytes()))
     assert outs[0] == outs[1]
+
+
+@pytest.mark.parametrize(
+    ("change", "expected"),
+    [
+        ((st.U, 0.0), tick.INSIDE),
+        ((st.THETA, math.radians(61.0)), tick.ATTITUDE),
+        ((st.V, -20.5), tick.SPEED),
+        ((st.X, 3.0 + 20.5), tick.DISTANCE),
+    ],
+)
+def test_the_envelope_predicate_names_the_first_limit_left(params, change, expected):
+    x = hovering(params)
+    reference, run = packed(reference_of(x))
+    index, value = change
+    x[index] = value
+    assert tick.envelope_breach(x, reference, run) == expected
+    # Past every limit at once, the attitude is named first, then the speed.
+    x[st.PHI], x[st.U] = 1.2, 25.0
+    assert tick.envelope_breach(x, reference, run) == tick.ATTITUDE
+    x[st.PHI] = x[st.THETA] = 0.0
+    assert tick.envelope_breach(x, reference, run) == tick.SPEED

@@ -4,7 +4,8 @@
 (issue 9); the default ``none`` flies them on the true state, as the paper's tests.
 
 Exit status: 0 when the mission ended as planned, 1 when the run stopped short (the safety
-monitor or the time limit; the log and plot are still written), 2 on bad input.
+monitor or the time limit; the log and plot are still written), 2 on bad input, 130 after Ctrl-C
+(the summary, log and plot of what was flown are written; ``cli.flying``).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import numpy as np
 
 from smoothflight.atomic import atomic_save
 from smoothflight.cli.fault_args import add_fault_arguments, faults_from_args
+from smoothflight.cli.flying import fly_to_end
 from smoothflight.cli.mission_args import add_mission_arguments, load_for_flight
 from smoothflight.cli.plan_plot import plot_format
 from smoothflight.cli.smoothing_args import (
@@ -34,7 +36,7 @@ from smoothflight.sensors import load_sensor_params
 from smoothflight.sim.configurations import CONFIGURATIONS, configuration
 from smoothflight.sim.estimator import EstimatorKind, EstimatorSettings
 from smoothflight.sim.log import write_log
-from smoothflight.sim.loop import Flight, SimSettings, fly
+from smoothflight.sim.loop import Flight, SimSettings, Simulation
 from smoothflight.sim.metrics import EFFORT_KEYS, ERROR_KEYS, estimate_metrics, flight_metrics
 from smoothflight.sim.plot import write_flight_plot
 from smoothflight.trajectory.build import build_plan
@@ -177,7 +179,7 @@ def run(args: argparse.Namespace) -> int:
     if args.geojson and mission.home is None:
         raise MissionError(mission.source, "GeoJSON needs a geodetic home: the mission has none", "home")
     plan = build_plan(mission, options)
-    flight = fly(plan, settings, realtime=args.realtime)
+    flight, interrupted = fly_to_end(Simulation(plan, settings, timed=args.realtime), args.realtime)
     if args.geojson:
         flown = np.column_stack([flight.log["x"], flight.log["y"], flight.log["z"]])
         write_geojson(args.geojson, mission, sample_plan(plan).position_ned_m, flown)
@@ -191,6 +193,8 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(result, indent=2))
     else:
         print(summary_text(result))
+    if interrupted:
+        return 130
     return 0 if flight.completed else 1
 
 

@@ -63,9 +63,6 @@ from smoothflight.sim.log import WIND_START, FlightLog, empty_table
 from smoothflight.sim.metrics import REFERENCE_OFFSET_KEY
 from smoothflight.sim.tick import (
     ATTITUDE,
-    C_COPY_STICKS,
-    C_SUBSTEPS,
-    COUNTERS_SIZE,
     DISTANCE,
     N_STICKS,
     NOT_FINITE,
@@ -74,11 +71,13 @@ from smoothflight.sim.tick import (
     REF_Y,
     REF_Z,
     REFERENCE_SIZE,
+    RUN_COPY_STICKS,
     RUN_MAX_DISTANCE_SQ,
     RUN_MAX_SPEED_SQ,
     RUN_MAX_TILT,
     RUN_OFFSET,
     RUN_SIZE,
+    RUN_SUBSTEPS,
     RUN_TS,
     SPEED,
     control,
@@ -100,8 +99,8 @@ _X, _Y, _Z, _PSI, _OMEGA = st.X, st.Y, st.Z, st.PSI, st.OMEGA
 """The state indices the tick reads for the vehicle's report, as module constants."""
 _new = tuple.__new__
 """Builds a named tuple from a tuple without its keyword-parsing ``__new__`` (twice as fast)."""
-_REFERENCE, _COUNTERS = struct.Struct(f"={REFERENCE_SIZE}d"), struct.Struct("=4q")
-"""The per-tick entries of the tick's ``reference`` and ``counters`` arrays (sim/tick.py)."""
+_REFERENCE = struct.Struct(f"={REFERENCE_SIZE}d")
+"""The tick's ``reference`` array (sim/tick.py), written in one call."""
 _STICKS = struct.Struct(f"={N_STICKS}d")
 """The servos' positions written into the control vector."""
 
@@ -350,7 +349,7 @@ class Simulation:
     """
 
     __slots__ = (
-        "_ap", "_config", "_contact", "_controls", "_controls_buffer", "_counters", "_counters_buffer",
+        "_ap", "_arrays", "_config", "_contact", "_controls", "_controls_buffer",
         "_end", "_estimator", "_flags", "_fsm", "_fused", "_health", "_health_state", "_k_lost", "_limit",
         "_m_a_at", "_n", "_offset", "_omega_nom", "_out", "_p", "_p_lost", "_pilot", "_plan", "_reference",
         "_reference_buffer", "_reset", "_rows", "_run", "_safe_landing", "_safe_landing_t",
@@ -408,14 +407,17 @@ class Simulation:
         self._controls_buffer = memoryview(self._controls).cast("B")
         self._reference = np.zeros(REFERENCE_SIZE)
         self._reference_buffer = memoryview(self._reference).cast("B")
-        self._counters = np.zeros(COUNTERS_SIZE, dtype=np.int64)
-        self._counters_buffer = memoryview(self._counters).cast("B")
-        self._counters[C_SUBSTEPS] = settings.substeps
-        self._counters[C_COPY_STICKS] = self._servos is None
         envelope = settings.envelope
         self._run = np.zeros(RUN_SIZE)
         self._run[[RUN_OFFSET, RUN_MAX_TILT, RUN_MAX_SPEED_SQ, RUN_MAX_DISTANCE_SQ, RUN_TS]] = (
             offset, envelope.max_tilt_rad, envelope.max_speed_mps**2, envelope.max_distance_m**2, ts
+        )
+        self._run[[RUN_SUBSTEPS, RUN_COPY_STICKS]] = (settings.substeps, self._servos is None)
+        ap = self._ap
+        # What every tick passes, in one attribute: the arrays are updated in place, never replaced.
+        self._arrays = (
+            ap.pids, ap.gains, ap.limits, ap.constants, ap.out, self._table, self._reference,
+            self._reference_buffer, self._run, self._controls, self._wind, config, self._health_state,
         )
         self._contact = 1
         self._sticks_man: Sticks | None = None
@@ -457,6 +459,11 @@ class Simulation:
         """Why the run stopped; None while it goes on."""
         return self._end
 
+    def log_so_far(self) -> FlightLog:
+        """The log rows of the ticks flown (a view: no time or wind columns yet), with the
+        metadata the metrics need."""
+        return FlightLog(self._table[:self.k], {REFERENCE_OFFSET_KEY: self._offset})
+
     def _stop(self, end: EndReason, detail: str, n: int) -> None:
         self._end, self.detail, self._n = end, detail, n
 
@@ -470,14 +477,15 @@ class Simulation:
             bad = [st.STATE_NAMES[j] for j, value in enumerate(xs) if not math.isfinite(value)]
             self._stop(EndReason.NOT_FINITE, f"state not finite at t = {k * ts:.2f} s ({', '.join(bad)})", k)
             return False
+        (pids, gains, limits, constants, ap_out, table, reference, reference_buffer, run, controls, wind,
+         config, health_state) = self._arrays
         _, _, _, _, _, vz_fsm, psi_fsm, m0 = out
-        controls = self._controls
         # Estimator hook (sim/estimator.py): the FSM and the autopilot see xc, the plant, the safety
         # monitor and the log keep the true xs. Without an estimator xc is xs.
         xc, height_agl = xs, math.nan
         estimator = self._estimator
         if estimator is not None:
-            xc, height_agl = estimator.see(k, x, xs, controls, self._wind[k - 1 if k else 0], m0)
+            xc, height_agl = estimator.see(k, x, xs, controls, wind[k - 1 if k else 0], m0)
         if self._sensor_errors is not None:
             xc = flt.sense(self._sensor_errors, xc, k)  # fault point: sensor noise and bias
         m_a = self._m_a_at[k]
@@ -490,12 +498,13 @@ class Simulation:
         timing = self.control_us
         if timing is not None:
             c0 = time.thread_time_ns()
-        health_state = self._health_state
         held = begin_tick(
-            self._config, ap, psi_fsm, vz_fsm, m0, m_a, self._sticks_man, health_state.stuck, self._reset
+            config, ap, psi_fsm, vz_fsm, m0, m_a, self._sticks_man, health_state.stuck, self._reset
         )
-        _REFERENCE.pack_into(self._reference_buffer, 0, *out, ap.psi_fsm, ap.v_d_fsm, *held)
-        _COUNTERS.pack_into(self._counters_buffer, 0, k, m_a, self._contact, ap.hold)
+        contact = self._contact
+        _REFERENCE.pack_into(
+            reference_buffer, 0, *out, ap.psi_fsm, ap.v_d_fsm, *held, k, m_a, contact, ap.hold
+        )
         seen = x if xc is xs else np.asarray(xc, dtype=np.float64)
         plant_params = self._p if k < self._k_lost else self._p_lost
         commanded = delivered = None
@@ -503,15 +512,12 @@ class Simulation:
         # not read before the next tick, the rest of this one works on xs and xc.
         if self._fused:
             flags = _control_and_advance(
-                ap.pids, ap.gains, ap.limits, ap.constants, seen, self._table, self._reference,
-                self._counters, self._run, ap.out, x, controls, self._wind, plant_params,
+                pids, gains, limits, constants, seen, table, reference, run, ap_out, x, controls, wind,
+                plant_params,
             )
             end_tick(ap, psi_fsm, vz_fsm)
         else:
-            _control(
-                ap.pids, ap.gains, ap.limits, ap.constants, seen, self._reference, self._counters, self._run,
-                ap.out,
-            )
+            _control(pids, gains, limits, constants, seen, reference, run, ap_out)
             end_tick(ap, psi_fsm, vz_fsm)
             if timing is not None:
                 c1 = time.thread_time_ns()
@@ -519,17 +525,14 @@ class Simulation:
                 commanded = ap.applied()
                 delivered = flt.actuate(self._servos, self._servo_state, commanded, k)
                 _STICKS.pack_into(self._controls_buffer, 0, *delivered)
-            flags = _record_and_advance(
-                self._table, self._reference, self._counters, self._run, ap.out, x, controls, self._wind,
-                plant_params,
-            )
+            flags = _record_and_advance(table, reference, run, ap_out, x, controls, wind, plant_params)
         self._flags = flags
         self.k = k + 1
         if m0 == END_MODE and out.vx == 0.0 and out.vy == 0.0 and vz_fsm == 0.0:
             self._stop(EndReason.END, f"End reached at t = {k * ts:.2f} s", k + 1)
             return False
         if flags & OUTSIDE_ENVELOPE:
-            reason, text = _envelope_breach(np.array(xs), self._reference, self._run, self._settings.envelope)
+            reason, text = _envelope_breach(np.array(xs), reference, run, self._settings.envelope)
             self._stop(reason, f"{text} at t = {k * ts:.2f} s", k + 1)
             return False
         offset = self._offset
@@ -542,7 +545,7 @@ class Simulation:
                 self._safe_landing_t = k * ts
         report = _new(VehicleReport, (
             m_a, xc[_X], xc[_Y], xc[_Z] + offset, ap.v_n, ap.v_e, ap.v_d, xc[_PSI],
-            xc[_OMEGA] / self._omega_nom, self._contact == 1, height_agl, safe_landing,
+            xc[_OMEGA] / self._omega_nom, contact == 1, height_agl, safe_landing,
             health_state.cannot_hold,
         ))
         if timing is not None:

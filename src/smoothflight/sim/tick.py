@@ -15,10 +15,10 @@ arithmetic and copying:
 (or with the cascade timed alone) the loop calls :func:`control`, puts the servos' positions into
 the control vector itself, and calls :func:`record_and_advance`.
 
-The inputs come packed in three arrays besides the autopilot's, the plant's and the log's:
-``reference`` (Δ_k and what the cascade holds, ``REF_*``), ``counters`` (k, m_a, contact, the hold
-mode, the sub-steps, ``C_*``) and ``run`` (the c.g. offset, the envelope, T_s, ``RUN_*``); the
-loop writes the per-tick entries with one ``struct`` call each.
+The inputs come packed in two arrays besides the autopilot's, the plant's and the log's:
+``reference`` (Δ_k, what the cascade holds, k, m_a, contact, the hold mode: ``REF_*``), which the
+loop writes every tick with one ``struct`` call, and ``run`` (the c.g. offset, the envelope, T_s,
+the sub-steps: ``RUN_*``), written once.
 
 Why compiled: every crossing from Python into numba costs ≈ 0.3 µs plus ≈ 0.1 µs per array and
 ≈ 0.02 µs per number passed, and packing the log row from Python ≈ 1.4 µs, where the whole tick
@@ -46,34 +46,32 @@ M0, M_A, CONTACT = INDEX["m0"], INDEX["m_a"], INDEX["contact"]
 X_FSM, PHI_REF, THETA_REF = INDEX["x_fsm"], INDEX["phi_ref"], INDEX["theta_ref"]
 N_STICKS = OUT_THR + 1
 
-# The tick's three packed inputs. ``reference`` (float64, written every tick): Δ_k, then what
-# the cascade holds and feeds forward.
+# The tick's two packed inputs (float64 arrays). ``reference``, written every tick: Δ_k, what the
+# cascade holds and feeds forward, and the tick's integers.
 REF_X, REF_Y, REF_Z, REF_VX, REF_VY, REF_VZ, REF_PSI, REF_M0 = range(8)
 """Δ_k: x_fsm, y_fsm, z_fsm (skids), v_fsm, ψ_fsm and m₀."""
 REF_PSI_LAST, REF_V_D_LAST = 8, 9
 """The previous tick's ψ_fsm and v_fsm,d (the heading-rate and climb-acceleration feed-forward)."""
 REF_HELD = 10
 """The five sticks the cascade holds (``control.autopilot.begin_tick``), δ_col … δ_t."""
-REFERENCE_SIZE = REF_HELD + N_STICKS
-# ``counters`` (int64): the tick's integers, then the run's.
-C_K, C_M_A, C_CONTACT, C_HOLD = range(4)
-"""k, m_a, the skids' contact at t_k and the cascade's hold mode: written every tick."""
-C_SUBSTEPS, C_COPY_STICKS = 4, 5
-"""RK4 sub-steps per tick; 1: δ_k goes from ``out`` into ``controls``, 0: the caller has put the
-servos' positions there. Fixed for a run."""
-COUNTERS_SIZE = 6
-# ``run`` (float64, fixed for a run).
+REF_K, REF_M_A, REF_CONTACT, REF_HOLD = range(REF_HELD + N_STICKS, REF_HELD + N_STICKS + 4)
+"""k, m_a, the skids' contact at t_k and the cascade's hold mode (integers, exact in a float64)."""
+REFERENCE_SIZE = REF_HOLD + 1
+# ``run``, fixed for a run.
 RUN_OFFSET, RUN_MAX_TILT, RUN_MAX_SPEED_SQ, RUN_MAX_DISTANCE_SQ, RUN_TS = range(5)
-"""The c.g.'s height above the skids, the envelope (tilt, speed², distance²) and T_s."""
-RUN_SIZE = 5
+RUN_SUBSTEPS, RUN_COPY_STICKS = 5, 6
+"""The c.g.'s height above the skids, the envelope (tilt, speed², distance²), T_s, the RK4
+sub-steps per tick; and 1 when δ_k goes from ``out`` into ``controls``, 0 when the caller has put
+the servos' positions there."""
+RUN_SIZE = 7
 
 INSIDE, ATTITUDE, SPEED, DISTANCE = range(4)
 """What :func:`envelope_breach` finds: inside, or the first limit left."""
 
 _STATE = "float64[::1]"
 _ARRAY = "float64[:, ::1]"
-_TAIL = f"{_ARRAY}, {_STATE}, int64[::1], {_STATE}, {_STATE}, {_STATE}, {_STATE}, {_ARRAY}, {_STATE}"
-"""table, reference, counters, run, out, x, controls, the wind series, plant parameters."""
+_TAIL = f"{_ARRAY}, {_STATE}, {_STATE}, {_STATE}, {_STATE}, {_STATE}, {_ARRAY}, {_STATE}"
+"""table, reference, run, out, x, controls, the wind series, plant parameters."""
 _AUTOPILOT = f"{_ARRAY}, {_ARRAY}, {_ARRAY}, {_STATE}, {_STATE}"
 """The autopilot's pids, gains, limits, constants, and the state it sees."""
 
@@ -97,18 +95,18 @@ def envelope_breach(x, reference, run):
 
 
 @njit(f"int64({_TAIL})", cache=True)
-def record_and_advance(table, reference, counters, run, out, x, controls, wind_ned, params):
+def record_and_advance(table, reference, run, out, x, controls, wind_ned, params):
     """Steps 2–4 of the module docstring; returns ``plant.integrate``'s flags with this module's.
 
     Δ_k is in the mission's frame (skids), x in the plant's (c.g.): ``run[RUN_OFFSET]`` is the
     c.g.'s height above the skids. The row logs what the plant gets.
     """
-    if counters[C_COPY_STICKS]:
+    if run[RUN_COPY_STICKS] != 0.0:
         for j in range(N_STICKS):
             controls[j] = out[j]
-    k = counters[C_K]
+    k = int(reference[REF_K])
     row = table[k]
-    row[M0], row[M_A], row[CONTACT] = reference[REF_M0], counters[C_M_A], counters[C_CONTACT]
+    row[M0], row[M_A], row[CONTACT] = reference[REF_M0], reference[REF_M_A], reference[REF_CONTACT]
     for j in range(REF_M0):
         row[X_FSM + j] = reference[j]
     row[PHI_REF], row[THETA_REF] = out[OUT_PHI_REF], out[OUT_THETA_REF]
@@ -119,7 +117,7 @@ def record_and_advance(table, reference, counters, run, out, x, controls, wind_n
     flags = 0
     if envelope_breach(x, reference, run) != INSIDE:
         flags |= OUTSIDE_ENVELOPE
-    flags |= advance_tick(x, controls, wind_ned[k], run[RUN_TS], counters[C_SUBSTEPS], params)
+    flags |= advance_tick(x, controls, wind_ned[k], run[RUN_TS], int(run[RUN_SUBSTEPS]), params)
     for j in range(x.shape[0]):
         if not math.isfinite(x[j]):
             flags |= NOT_FINITE
@@ -127,14 +125,14 @@ def record_and_advance(table, reference, counters, run, out, x, controls, wind_n
     return flags
 
 
-@njit(f"void({_AUTOPILOT}, {_STATE}, int64[::1], {_STATE}, {_STATE})", cache=True)
-def control(pids, gains, limits, constants, xc, reference, counters, run, out):
+@njit(f"void({_AUTOPILOT}, {_STATE}, {_STATE}, {_STATE})", cache=True)
+def control(pids, gains, limits, constants, xc, reference, run, out):
     """Step 1: the cascade (``control.autopilot.cascade``) on ``xc``, the state the autopilot sees,
     with Δ_k moved from the skids to the c.g.; writes ``out``."""
     cascade(
         pids, gains, limits, constants, xc, reference[REF_X], reference[REF_Y],
         reference[REF_Z] - run[RUN_OFFSET], reference[REF_VX], reference[REF_VY], reference[REF_VZ],
-        reference[REF_PSI], reference[REF_PSI_LAST], reference[REF_V_D_LAST], counters[C_HOLD],
+        reference[REF_PSI], reference[REF_PSI_LAST], reference[REF_V_D_LAST], int(reference[REF_HOLD]),
         reference[REF_HELD], reference[REF_HELD + 1], reference[REF_HELD + 2], reference[REF_HELD + 3],
         reference[REF_HELD + 4], out,
     )
@@ -142,8 +140,8 @@ def control(pids, gains, limits, constants, xc, reference, counters, run, out):
 
 @njit(f"int64({_AUTOPILOT}, {_TAIL})", cache=True)
 def control_and_advance(
-    pids, gains, limits, constants, xc, table, reference, counters, run, out, x, controls, wind_ned, params
+    pids, gains, limits, constants, xc, table, reference, run, out, x, controls, wind_ned, params
 ):
     """Steps 1–4: :func:`control`, then :func:`record_and_advance`."""
-    control(pids, gains, limits, constants, xc, reference, counters, run, out)
-    return record_and_advance(table, reference, counters, run, out, x, controls, wind_ned, params)
+    control(pids, gains, limits, constants, xc, reference, run, out)
+    return record_and_advance(table, reference, run, out, x, controls, wind_ned, params)
