@@ -26,12 +26,15 @@ from smoothflight.atomic import atomic_write_text
 from smoothflight.errors import OutputError
 
 PACKAGE_DIR = Path(__file__).resolve().parent
-COMPILED_LAYERS = ("mission.py", "native.py", "plant", "control", "fsm", "sim", "bench")
+COMPILED_LAYERS = ("mission.py", "native.py", "angles.py", "plant", "control", "fsm", "sim", "bench")
 """The package's modules with compiled code, and those whose constants compiled code reads."""
 STAMP = PACKAGE_DIR / "__pycache__" / "numba-sources.sha256"
-COMPILING = "smoothflight: compiling the numerical code with numba (no up-to-date cache); about {} s, once"
-COMPILE_S = 40
-"""What a cold compile of every compiled layer took, rounded up (docs/sim.md)."""
+COMPILING = (
+    "smoothflight: numba is compiling the numerical code (no up-to-date cache): about {} s of CPU time, once"
+)
+COMPILE_S = 30
+"""The CPU time a cold compile took on the development machine, rounded up: 31 s for ``fly
+--estimator ekf`` against 5 s with the cache (docs/sim.md); a busy machine takes longer."""
 _ensured = False
 
 

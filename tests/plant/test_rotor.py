@@ -10,14 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as hs
 
 from smoothflight.plant import params as prm
-from smoothflight.plant.rotor import (
-    blade_thrust_coefficient,
-    flapping_derivatives,
-    inflow,
-    inflow_sensitivities,
-    multiple_roots_possible,
-    torque_coefficient,
-)
+from smoothflight.plant.rotor import flapping_derivatives, inflow_sensitivities
+from tests.plant.rotor_mu import blade_thrust_coefficient, inflow, multiple_roots_possible, torque_coefficient
 
 A_SIGMA = 5.5 * 2 * 0.058 / (math.pi * 0.775)
 ETA = 0.9

@@ -1,13 +1,12 @@
-"""Single-reading geometry: the sonar's slant range and its limits, the heading wrap."""
+"""Single-reading geometry: the sonar's slant range and its limits."""
 
 from __future__ import annotations
 
 import math
 
-import numpy as np
 import pytest
 
-from smoothflight.sensors.models import measure_sonar, sonar_true_range, wrap_angle
+from smoothflight.sensors.models import measure_sonar, sonar_true_range
 from smoothflight.sensors.params import load_sensor_params
 from smoothflight.sensors.trajectories import Helix
 
@@ -46,10 +45,3 @@ def test_sonar_limits(height_m, roll_rad, in_range):
         assert sample.range_m == pytest.approx(height_m / math.cos(roll_rad))
     else:
         assert sample.range_m == SONAR.range_max_m
-
-
-@pytest.mark.parametrize("angle", [0.0, 3.0, -3.0, math.pi, -math.pi, 7.0, -20.0])
-def test_wrap_angle(angle):
-    wrapped = wrap_angle(angle)
-    assert -math.pi <= wrapped < math.pi
-    assert np.isclose(math.cos(wrapped), math.cos(angle)) and np.isclose(math.sin(wrapped), math.sin(angle))

@@ -12,7 +12,17 @@ from smoothflight.control.manual import Sticks, hold
 from smoothflight.fsm import FsmConfig, Mode
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
-from smoothflight.sim.loop import EndReason, Envelope, SimError, SimSettings, Simulation, fly, time_limit_s
+from smoothflight.sim.loop import (
+    EndReason,
+    Envelope,
+    Pacer,
+    SimError,
+    SimSettings,
+    Simulation,
+    clock_read_us,
+    fly,
+    time_limit_s,
+)
 from smoothflight.sim.metrics import flight_metrics
 from tests.sim.flights import flight_of, plan_of
 
@@ -224,3 +234,15 @@ def test_a_simulation_finished_before_its_end_is_interrupted_with_the_ticks_flow
     assert flight.detail == "interrupted at t = 8.00 s" and flight.log.meta["end_reason"] == "interrupted"
     assert len(flight.log) == 400
     assert flight.log.data.tobytes() == whole.log.data[:400].tobytes()
+
+
+def test_the_paced_figures_are_the_timed_sections_less_their_two_clock_reads():
+    simulation = Simulation(plan_of("line-1", "sr"), timed=True)
+    simulation.control_us.extend([10.0, 4.0, 30.0, 0.5])
+    pacer = Pacer(simulation)
+    pacing = pacer.pacing()
+    overhead = 2.0 * clock_read_us()
+    net = sorted(max(value - overhead, 0.0) for value in (10.0, 4.0, 30.0, 0.5))
+    assert pacing.ticks == 4
+    assert pacing.control_us_median == net[2] and pacing.control_us_max == net[3]
+    assert pacing.missed_deadlines == 0 and pacing.worst_late_ms == 0.0

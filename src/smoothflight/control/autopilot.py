@@ -54,12 +54,11 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from smoothflight import angles
 from smoothflight.control.manual import Sticks
 from smoothflight.control.pid import INTEGRAL, STATE_SIZE, PidGains, PidLimits, pid_row_update
 from smoothflight.control.schedule import GainTable, SchedulerState, schedule_step
-
-U, V, W, P, Q, R, PHI, THETA, PSI, A1, B1, OMEGA, X, Y, Z = range(15)
-"""Indices of the vehicle state, in the order of ARCHITECTURE.md."""
+from smoothflight.plant.state import OMEGA, PHI, PSI, THETA, P, Q, R, U, V, W, X, Y, Z
 
 LOOPS = ("pos_n", "pos_e", "vel_n", "vel_e", "roll", "pitch", "alt", "climb", "yaw", "gov")
 """The PID array, in the order of every gain set."""
@@ -253,10 +252,8 @@ def _write_gains(state: AutopilotState, scheduled: tuple[PidGains, ...]) -> None
     _GAIN_ROWS.pack_into(state.gains_buffer, 0, *itertools.chain.from_iterable(scheduled))
 
 
-@njit("float64(float64)", cache=True)
-def wrap_pi(angle: float) -> float:
-    """``angle`` wrapped to [−π, π)."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+wrap_pi = njit("float64(float64)", cache=True)(angles.wrap_pi)
+"""``smoothflight.angles.wrap_pi`` compiled, for the cascade."""
 
 
 @njit(cache=True, inline="always")

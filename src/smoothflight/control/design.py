@@ -26,8 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
-from smoothflight.control.autopilot import A1, B1, OMEGA, P, Q, R, W
 from smoothflight.control.pid import PidGains
+from smoothflight.plant.state import A1, B1, OMEGA, P, Q, R, W
 
 KD_DEFAULT = 10.0
 """Derivative relaxation N: the derivative filter's time constant is Td / N (A&H: N = 8 … 20)."""

@@ -16,6 +16,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from smoothflight.angles import wrap_pi
 from smoothflight.errors import SmoothflightError
 from smoothflight.estimation import quaternion as quat
 from smoothflight.sensors.models import (
@@ -24,7 +25,6 @@ from smoothflight.sensors.models import (
     ImuSample,
     MagnetometerSample,
     SonarSample,
-    wrap_angle,
 )
 from smoothflight.sensors.params import SensorParams
 from smoothflight.sensors.suite import SensorReadings
@@ -263,7 +263,7 @@ def update_heading(config: EkfConfig, state: EstimatorState, sample: Magnetomete
     predicted = math.atan2(rotation[1, 0], rotation[0, 0])
     jacobian = np.zeros((1, ERROR_STATES))
     jacobian[0, ATTITUDE] = heading_jacobian(rotation)
-    residual = np.array([wrap_angle(sample.heading_rad - predicted)])
+    residual = np.array([wrap_pi(sample.heading_rad - predicted)])
     noise = np.array([[config.sensors.magnetometer.heading_noise_rad ** 2]])
     return correct(state, residual, jacobian, noise)
 

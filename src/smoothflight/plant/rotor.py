@@ -29,12 +29,6 @@ def thrust_coefficient_mu_sq(theta0, mu_sq, mu_z, lambda0, a_sigma):
 
 
 @jit
-def blade_thrust_coefficient(theta0, mu, mu_z, lambda0, a_sigma):
-    """Ideal thrust coefficient of an untwisted rotor (S1 Eq. 15.3)."""
-    return thrust_coefficient_mu_sq(theta0, mu * mu, mu_z, lambda0, a_sigma)
-
-
-@jit
 def inflow_guess(theta0, mu_sq, mu_z, a_sigma, eta_w):
     """Starting λ0 for the Newton loop: the axial-flight root of the momentum/blade-element
     pair (a quadratic), then two fixed-point passes with the in-plane advance ratio added."""
@@ -61,24 +55,9 @@ def multiple_roots_possible_mu_sq(theta0, mu_sq, mu_z, a_sigma):
 
 
 @jit
-def multiple_roots_possible(theta0, mu, mu_z, a_sigma):
-    """``multiple_roots_possible_mu_sq`` for the advance ratio μ."""
-    return multiple_roots_possible_mu_sq(theta0, mu * mu, mu_z, a_sigma)
-
-
-@jit
 def inflow_bound(ct_max, eta_w, lam_sq_floor):
     """B with |λ0| < B at every root: |C_T| ≤ C_T,max and Λ ≥ floor give |λ0| ≤ C_T,max/(2η_w√floor)."""
     return 1.001 * ct_max / (2.0 * eta_w * math.sqrt(lam_sq_floor))
-
-
-@jit
-def inflow(theta0, mu, mu_z, a_sigma, ct_max, eta_w, f_j, lam_sq_floor, tol, max_iter, lam_start=math.nan):
-    """``inflow_mu_sq`` for the advance ratio μ: returns (λ0, C_T)."""
-    bound = inflow_bound(ct_max, eta_w, lam_sq_floor)
-    return inflow_mu_sq(
-        theta0, mu * mu, mu_z, a_sigma, ct_max, bound, eta_w, f_j, lam_sq_floor, tol, max_iter, lam_start
-    )
 
 
 @inlined
@@ -159,12 +138,6 @@ def inflow_mu_sq(
 def torque_coefficient_mu_sq(ct, lambda0, mu_sq, mu_z, cd0_sigma):
     """C_Q = C_T(λ0 − μ_z) + (C_D0 σ/8)(1 + 7μ²/3) (S1 Eqs. 15.11–15.12), from μ²."""
     return ct * (lambda0 - mu_z) + cd0_sigma / 8.0 * (1.0 + 7.0 / 3.0 * mu_sq)
-
-
-@jit
-def torque_coefficient(ct, lambda0, mu, mu_z, cd0_sigma):
-    """C_Q = C_T(λ0 − μ_z) + (C_D0 σ/8)(1 + 7μ²/3) (S1 Eqs. 15.11–15.12)."""
-    return torque_coefficient_mu_sq(ct, lambda0, mu * mu, mu_z, cd0_sigma)
 
 
 @jit

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from smoothflight.angles import wrap_pi
 from smoothflight.sensors.kinematics import TrueKinematics
 from smoothflight.sensors.params import (
     BarometerParams,
@@ -60,11 +61,6 @@ class SonarSample:
     in_range: bool
 
 
-def wrap_angle(angle_rad: float) -> float:
-    """The same angle in [−π, π)."""
-    return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi
-
-
 def measure_imu(params: ImuParams, truth: TrueKinematics, gyro_bias_rad_s: np.ndarray,
                 accel_bias_m_s2: np.ndarray, gyro_draw: np.ndarray, accel_draw: np.ndarray,
                 tick: int) -> ImuSample:
@@ -90,7 +86,7 @@ def measure_gps(params: GpsParams, truth: TrueKinematics, draw: np.ndarray, tick
 def measure_heading(params: MagnetometerParams, truth: TrueKinematics, draw: float,
                     tick: int) -> MagnetometerSample:
     """ψ_m = wrap(ψ + n_ψ)."""
-    return MagnetometerSample(tick, wrap_angle(truth.euler_rad[2] + params.heading_noise_rad * draw))
+    return MagnetometerSample(tick, wrap_pi(truth.euler_rad[2] + params.heading_noise_rad * draw))
 
 
 def measure_altitude(params: BarometerParams, truth: TrueKinematics, draw: float,

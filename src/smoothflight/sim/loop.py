@@ -52,7 +52,8 @@ from smoothflight.fsm.rejoin import rejoin_time_bound_s
 from smoothflight.native import entry
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
-from smoothflight.plant.integrate import MAX_STEP_S, ON_GROUND, TOUCHDOWN
+from smoothflight.plant.errors import PlantError
+from smoothflight.plant.integrate import ON_GROUND, TOUCHDOWN, check_step
 from smoothflight.plant.trim import MAX_TRIM_SPEED_MPS
 from smoothflight.plant.wind import TurningWind, wind_series
 from smoothflight.sim import faults as flt
@@ -169,12 +170,10 @@ class SimSettings:
             raise SimError(f"wind: must be a finite speed >= 0 m/s, got {self.wind_mps!r}")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise SimError(f"seed: must be an integer >= 0, got {self.seed!r}")
-        if isinstance(self.substeps, bool) or not isinstance(self.substeps, int) or self.substeps < 1:
-            raise SimError(f"substeps: must be an integer >= 1, got {self.substeps!r}")
-        if self.fsm.ts_s / self.substeps > MAX_STEP_S:
-            raise SimError(
-                f"substeps: a sub-step must be <= {MAX_STEP_S} s, got {self.fsm.ts_s} s / {self.substeps}"
-            )
+        try:
+            check_step(self.fsm.ts_s, self.substeps)
+        except PlantError as error:
+            raise SimError(f"substeps: {error.item}: {error.rule}") from None
         previous = 0.0
         for k, window in enumerate(self.manual, start=1):
             t0, t1 = window
@@ -191,7 +190,13 @@ class SimSettings:
 
 @dataclass(frozen=True)
 class Pacing:
-    """§7.4: a run paced at wall-clock T_s. CPU share = FSM + autopilot thread CPU time / wall time."""
+    """§7.4: a run paced at wall-clock T_s. CPU share = FSM + autopilot thread CPU time / wall time.
+
+    The per-tick figures are the FSM + autopilot's own thread CPU time, the cost of the clock reads
+    that time them taken off (:func:`clock_read_us`), as paced: every tick starts after a wait in
+    which other processes ran, on cold caches, and costs several times what the same ticks cost
+    back to back (``smoothflight bench``, docs/sim.md "What --realtime measures").
+    """
 
     ticks: int
     control_cpu_share: float
@@ -603,6 +608,18 @@ class Simulation:
         return flight
 
 
+@functools.cache
+def clock_read_us() -> float:
+    """What one ``time.thread_time_ns`` read costs (µs, median of back-to-back reads): a system call
+    on Linux, ≈ 1 µs, where the FSM + autopilot cost a few µs."""
+    read = time.thread_time_ns
+    deltas = []
+    for _ in range(2001):
+        start = read()
+        deltas.append(read() - start)
+    return sorted(deltas)[len(deltas) // 2] / 1000.0
+
+
 class Pacer:
     """Paces a :class:`Simulation` at wall-clock T_s (§7.4): after each tick, sleeps to the next
     deadline, or counts the deadline missed."""
@@ -626,7 +643,8 @@ class Pacer:
 
     def pacing(self) -> Pacing:
         """The run's figures so far."""
-        samples = self.simulation.control_us or []
+        overhead = 2.0 * clock_read_us()  # each tick's two timed sections hold one clock read each
+        samples = [max(sample - overhead, 0.0) for sample in self.simulation.control_us or []]
         wall = time.perf_counter() - self.wall0
         ordered = sorted(samples) or [0.0]
         return Pacing(

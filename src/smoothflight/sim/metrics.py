@@ -31,6 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from smoothflight.angles import wrap_pi
 from smoothflight.sim.log import ERROR_START, HAT_START, INPUT_START, STATE_START, FlightLog
 
 REFERENCE_OFFSET_KEY = "reference_point_below_cg_m"
@@ -55,11 +56,6 @@ class Metrics:
     def position_error_m(self) -> float:
         """√(E_x² + E_y² + E_z²)."""
         return math.sqrt(self.E["x"] ** 2 + self.E["y"] ** 2 + self.E["z"] ** 2)
-
-
-def wrap_pi(angle: np.ndarray) -> np.ndarray:
-    """Angles wrapped to [−π, π)."""
-    return (angle + np.pi) % (2.0 * np.pi) - np.pi
 
 
 def ned_velocity(u, v, w, phi, theta, psi) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -8,9 +8,10 @@ from typing import IO
 import numpy as np
 from matplotlib.figure import Figure
 
+from smoothflight.angles import wrap_pi
 from smoothflight.fsm import Mode
 from smoothflight.sim.log import FlightLog
-from smoothflight.sim.metrics import REFERENCE_OFFSET_KEY, flight_metrics, ned_velocity, wrap_pi
+from smoothflight.sim.metrics import REFERENCE_OFFSET_KEY, flight_metrics, ned_velocity
 
 FIGURE_SIZE_IN = (16.0, 11.0)
 FIGURE_DPI = 110

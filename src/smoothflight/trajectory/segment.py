@@ -5,7 +5,11 @@ Speed: p_v(σ) = a σ³ + b σ² + c σ + d with σ = s / l_i the *normalised di
 segment. In the paper's rendering (§6.2) u = l / l_i, so u and σ coincide; the exact arc-length
 rendering maps a distance s to the u with s(u) = s, and p_v stays a function of distance.
 
-These functions run on the flight computer side (FSM) every tick, so they take and return plain
+Callers: the plan's sampling (``trajectory.render``: :func:`u_at_distance`), the FSM's set-up
+and rejoin (``fsm.heading``: :func:`point`, :func:`horner_derivative`; ``fsm.rejoin``:
+:func:`tangent`, :func:`scheduled_speed`) and the gain scheduler's Hermite blend
+(``control.schedule``: :func:`horner`). The FSM's per-tick advance does not call them: it runs
+compiled code of its own (``fsm.curve``, ``fsm.segment_tick``). They take and return plain
 floats and allocate nothing.
 """
 

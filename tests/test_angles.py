@@ -1,0 +1,36 @@
+"""The angle wrap: [−π, π), the same angle, the same bits for floats, arrays and compiled code."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import given
+from hypothesis import strategies as hs
+
+from smoothflight.angles import wrap_pi
+from smoothflight.control.autopilot import wrap_pi as compiled_wrap_pi
+
+ANGLES = hs.floats(min_value=-1e6, max_value=1e6, allow_nan=False)
+
+
+@given(ANGLES)
+def test_the_wrapped_angle_is_in_range_and_points_the_same_way(angle):
+    wrapped = wrap_pi(angle)
+    assert -math.pi <= wrapped < math.pi
+    turns = (angle - wrapped) / (2.0 * math.pi)
+    assert abs(turns - round(turns)) <= 1e-9 * max(1.0, abs(turns))
+
+
+def test_the_ends_of_the_range():
+    assert wrap_pi(math.pi) == -math.pi
+    assert wrap_pi(-math.pi) == -math.pi
+    assert wrap_pi(0.0) == 0.0
+    assert wrap_pi(3.0 * math.pi / 2.0) == -math.pi / 2.0
+
+
+@given(hs.lists(ANGLES, min_size=1, max_size=20))
+def test_arrays_and_the_compiled_cascades_copy_give_the_floats_bits(angles):
+    expected = [wrap_pi(angle) for angle in angles]
+    assert wrap_pi(np.array(angles)).tolist() == expected
+    assert [compiled_wrap_pi(angle) for angle in angles] == expected
