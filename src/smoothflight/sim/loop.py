@@ -46,7 +46,7 @@ from smoothflight.control.autopilot import AutopilotConfig, AutopilotState, begi
 from smoothflight.control.gains import load_config
 from smoothflight.control.manual import StickLog, Sticks, pilot_sticks
 from smoothflight.errors import SmoothflightError
-from smoothflight.fsm import Event, FsmConfig, Mode, VehicleReport, initial_state
+from smoothflight.fsm import Event, FsmConfig, Mode, Outputs, VehicleReport, initial_state
 from smoothflight.fsm import step as fsm_step
 from smoothflight.fsm.rejoin import rejoin_time_bound_s
 from smoothflight.native import entry
@@ -156,9 +156,9 @@ class SimSettings:
     fsm: FsmConfig = field(default_factory=FsmConfig)
     envelope: Envelope = field(default_factory=Envelope)
     estimator: EstimatorSettings = field(default_factory=EstimatorSettings)
-    """What the FSM and the autopilot fly on: the true state (default) or the EKF's x̂ (issue 9)."""
+    """What the FSM and the autopilot fly on: the true state (default) or the EKF's x̂ (``sim.estimator``)."""
     faults: flt.Faults = field(default_factory=flt.Faults)
-    """Faults injected in flight (issue 8, ``sim.faults``); none by default."""
+    """Faults injected in flight (``sim.faults``); none by default."""
     health: HealthLimits = field(default_factory=HealthLimits)
     """Where the onboard monitor commands the FSM's safe landing (``sim.health``)."""
     time_margin_ratio: float = 0.25
@@ -446,7 +446,7 @@ class Simulation:
         return self.x.copy()
 
     @property
-    def reference(self):
+    def reference(self) -> Outputs:
         """Δ the next tick flies on (``fsm.FsmOutputs``: x_fsm … ψ_fsm, m₀)."""
         return self._out
 
