@@ -9,11 +9,6 @@ control → sensors and estimation, with the simulator, experiments and the comm
 
 __version__ = "0.1.0"
 
-from smoothflight import compile_cache as _compile_cache
-
-# Before any compiled module is imported: numba must not load a cache built from other sources.
-_compile_cache.refresh()
-
 __all__ = [
     "Flight",
     "SmoothflightError",

@@ -12,6 +12,8 @@ import os
 import platform
 from importlib import metadata
 
+from smoothflight import numba_ready  # noqa: F401  (numba's cache checked before this layer compiles)
+
 __all__ = [
     "campaign",
     "control",

@@ -5,6 +5,8 @@ Modules: ``params`` (vehicle data), ``state`` (vector layouts), ``dynamics`` (แบ
 (``step``), ``trim`` (trim, linearise), ``wind`` (wind models); docs/plant.md describes the API.
 """
 
+from smoothflight import numba_ready  # noqa: F401  (numba's cache checked before this layer compiles)
+
 __all__ = [
     "airframe",
     "compiled",
