@@ -15,12 +15,13 @@ def _row(page: str, key: str) -> list[str]:
 
 
 def test_the_machine_is_described_once_with_its_versions():
-    page = markdown(machine())
     described = machine()
+    page = markdown(described)
     assert page.count("## Machine") == 1
     for key in ("machine_python", "machine_numpy", "machine_numba"):
         assert f"| {described[key]} |" in page
     assert f"{described['machine_cores']} cores" in page
+    assert f"| load average (1 min) | {described['machine_load_start']} when the run started, ? when" in page
 
 
 @pytest.mark.parametrize(

@@ -38,9 +38,18 @@ def _version(package: str) -> str:
         return "not installed"
 
 
+def load_average() -> str:
+    """The 1-minute load average (runnable processes per machine), "unknown" where the OS has none."""
+    try:
+        return f"{os.getloadavg()[0]:.2f}"
+    except (AttributeError, OSError):
+        return "unknown"
+
+
 def machine() -> dict[str, str | int]:
-    """What the figures were measured on."""
+    """What the figures were measured on, and how busy it was when they started."""
     return {
+        "machine_load_start": load_average(),
         "machine_cpu": _cpu_model(),
         "machine_arch": platform.machine(),
         "machine_cores": os.cpu_count() or 1,
@@ -67,4 +76,5 @@ def run_all(only: tuple[str, ...] = (), everything: bool = False) -> dict[str, f
                 raise
             continue
         figures.update(module.measure())
+    figures["machine_load_end"] = load_average()
     return figures

@@ -142,6 +142,8 @@ def _machine(figures: Figures) -> list[str]:
         ("Python", str(figures.get("machine_python", "?"))),
         ("numpy", str(figures.get("machine_numpy", "?"))),
         ("numba", str(figures.get("machine_numba", "?"))),
+        ("load average (1 min)", f"{figures.get('machine_load_start', '?')} when the run started, "
+                                 f"{figures.get('machine_load_end', '?')} when it ended"),
     ]
     return ["| | |", "|---|---|", *(f"| {name} | {text} |" for name, text in rows)]
 
@@ -159,7 +161,8 @@ def markdown(figures: Figures) -> str:
         "is a median or a best of several runs, as each benchmark's docstring says",
         "(`src/smoothflight/bench/`). Wall-clock figures move with whatever else the machine runs;",
         "the `_cpu` figures count the process's own CPU time, which a shared machine's other load",
-        "does not enter. `bench --json` gives the same figures by key.",
+        "does not enter; the load average below says how busy the machine was. `bench --json` gives",
+        "the same figures by key.",
         "",
         "## Machine",
         "",
