@@ -160,16 +160,15 @@ _SEGMENT_MODES = (Mode.TAKEOFF, Mode.WP_FOLLOW, Mode.WP_LAND)
 def segment_times(rendering: Rendering) -> np.ndarray:
     """Rendered time of each plan segment, what the plan's ``Segment.time`` predicts: from its
     first tick to the first tick of the next waypoint's index; the landing to the first tick on
-    the ground (touchdown is reported from it; End follows a tick later)."""
+    the ground (touchdown is reported from it; End follows a tick later). Γ's i never decreases,
+    so each boundary is a binary search."""
     t, i, modes = rendering.t, rendering.i, rendering.mode
     plan = rendering.plan
-    times = np.empty(plan.n)
-    for j in range(plan.n):
-        start = np.flatnonzero((i == j) & np.isin(modes, _SEGMENT_MODES))[0]
-        if j == plan.n - 1 and plan.mission.lands:
-            end = start + np.flatnonzero(rendering.position[start:, 2] >= GROUND_Z_M)[0]
-        else:
-            end = np.flatnonzero(i == j + 1)[0]
-        times[j] = t[end] - t[start]
-    return times
-
+    flying = np.flatnonzero(np.isin(modes, _SEGMENT_MODES))
+    segments = np.arange(plan.n)
+    starts = flying[np.searchsorted(i[flying], segments)]
+    ends = np.searchsorted(i, segments + 1)
+    if plan.mission.lands:
+        landing = starts[-1]
+        ends[-1] = landing + np.flatnonzero(rendering.position[landing:, 2] >= GROUND_Z_M)[0]
+    return t[ends] - t[starts]
