@@ -25,7 +25,8 @@ def test_shipped_file_has_every_mode_and_loop(shipped):
     config = load_config()
     assert config.h_s == 0.02
     assert len(config.limits) == len(LOOPS)
-    assert {"takeoff", "hover", "forward", "landing"} <= set(config.table.sets)
+    assert {"takeoff", "hover", "landing"} <= set(config.table.sets)
+    assert [speed for speed, _ in config.table.speed_schedules["forward"]] == [0.0, 5.0, 10.0, 14.5]
     named = dict(zip(MODE_NAMES, config.table.mode_sets, strict=True))
     assert named["Takeoff"] == "takeoff" and named["Hover"] == "hover"
     assert named["WP_follow"] == "forward" and named["WP_land"] == "landing"
@@ -48,6 +49,10 @@ def write(tmp_path, data):
         (lambda d: d["limits"]["gov"].update(u_min=2.0), "limits.gov", "u_min < u_max"),
         (lambda d: d["trim"]["sticks"].update(col=1.5), "trim.sticks.col", "[−1, 1]"),
         (lambda d: d.update(extra=1), None, "unknown key 'extra'"),
+        (lambda d: d["speed_schedules"]["forward"][1].update(speed_mps=0.0), "forward", "must rise"),
+        (lambda d: d["speed_schedules"]["forward"][0].update(set="fast"), "forward", "unknown gain set 'fast'"),
+        (lambda d: d["speed_schedules"]["forward"][0].pop("set"), "speed_schedules.forward[0]", "missing set"),
+        (lambda d: d["speed_schedules"].update(hover=[]), "speed_schedules.hover", "non-empty list"),
     ],
 )
 def test_bad_file_names_the_item_and_rule(tmp_path, shipped, edit, item, rule):

@@ -5,6 +5,7 @@ Cascade (docs/control.md), one PID of ``control.pid`` per loop, gains from the s
 
     pos_n, pos_e  x_fsm − x (NED)        → velocity command   (P; v_fsm is the feed-forward)
     vel_n, vel_e  velocity command − v   → acceleration command (PI)
+                  |a| clipped to vel_n's limit (a per-axis limit alone tilts √2 as far diagonally),
                   rotated to the heading frame: θ_ref = θ_trim − a_fwd / g, φ_ref = φ_trim + a_right / g
     roll, pitch   φ_ref − φ, θ_ref − θ   → δ_lat, δ_lon       (P on attitude, D on the Euler rate)
     alt           z_fsm − z              → climb-rate command (P; −v_fsm,z is the feed-forward)
@@ -342,6 +343,10 @@ def cascade(
     vc_e = _loop(pids, gains, limits, POS_E, h, x_e, x[Y], v_e_fsm, 0.0, False, v_e, blended)
     a_n = _loop(pids, gains, limits, VEL_N, h, vc_n, v_n, 0.0, 0.0, False, f_an, blended)
     a_e = _loop(pids, gains, limits, VEL_E, h, vc_e, v_e, 0.0, 0.0, False, f_ae, blended)
+    # The per-axis limit bounds the horizontal vector too: diagonally it would tilt √2 times as far.
+    a_norm, a_max = math.hypot(a_n, a_e), limits[VEL_N, 1]
+    if a_norm > a_max:
+        a_n, a_e = a_n * a_max / a_norm, a_e * a_max / a_norm
     phi_ref = c[PHI_TRIM] + (cp * a_e - sp * a_n) / g
     theta_ref = c[THETA_TRIM] - (cp * a_n + sp * a_e) / g
     lat = _loop(pids, gains, limits, ROLL, h, phi_ref, phi, c[LAT_TRIM], phi_dot, True, hold_lat, held)
@@ -465,7 +470,8 @@ def begin_tick(
     stuck: StuckServo | None,
     reset: bool = False,
 ) -> Sticks:
-    """The tick before the cascade: the gains scheduled for ``m0``, the hold mode chosen (left in
+    """The tick before the cascade: the gains scheduled for ``m0`` (a speed-scheduled set at the
+    horizontal speed of the last tick), the hold mode chosen (left in
     ``state.hold``); returns the sticks the cascade holds (the pilot's, the ground's, or the
     ground's with the stuck servo's position).
 
@@ -479,7 +485,7 @@ def begin_tick(
     (a power-loss landing) and, through the climb-acceleration feed-forward, the throttle by 0.15
     (a stuck collective's switch to rotor speed).
     """
-    gains = schedule_step(config.table, state.schedule, m0, config.h_s)
+    gains = schedule_step(config.table, state.schedule, m0, config.h_s, math.hypot(state.v_n, state.v_e))
     if gains is not state.gains_source:
         state.gains_source = gains
         _write_gains(state, gains)

@@ -1,4 +1,5 @@
-"""Gain design: PID parameters by pole placement on per-axis models read off the hover linearisation.
+"""Gain design: PID parameters by pole placement on per-axis models read off the plant's linearisation,
+in hover and, for the forward-flight set scheduled on speed, at several level-flight speeds.
 
 Each loop of the cascade is closed about a low-order model whose coefficients come from the
 plant's linearisation (``AxisModel``), and its (Kp, Ti, Td) are the closed-form solution that puts
@@ -7,7 +8,7 @@ the closed-loop poles where a ``LoopSpec`` says (docs/control.md derives each li
     roll, pitch  φ̇ = K_att δ (quasi-static rate response), PD with D on the rate:
                  Kp = ω_att (1 + ρ) / K_att, Td = ρ / (K_att Kp): one pole at −ω_att, and
                  ρ = K_att Kp Td the rate-loop gain that damps the rotor–fuselage mode
-    vel          v̇ = a (attitude loop fast), PI: s² + Kp s + Kp/Ti = s² + 2ζω_v s + ω_v²
+    vel          v̇ = X_u v + a (attitude loop fast), PI: s² + (−X_u + Kp) s + Kp/Ti = s² + 2ζω_v s + ω_v²
     pos          ẋ = v (velocity loop fast), P: pole at −ω_x, Kp = ω_x
     climb        ċ = Z_w c + K_col δ_col, PI: s² + (−Z_w + K_col Kp) s + K_col Kp / Ti = s² + 2ζω_c s + ω_c²
     alt          ż = climb (climb loop fast), P: Kp = ω_z
@@ -16,6 +17,10 @@ the closed-loop poles where a ``LoopSpec`` says (docs/control.md derives each li
     gov          S1's identified governor (Table 15.1: 0.01 s/rad, 0.02 1/rad of throttle fraction)
 
 Kd (the derivative relaxation) is A&H's usual N = 10 where there is derivative action.
+
+The forward set is designed with the same specs on the model of each speed of
+``FORWARD_SPEEDS_MPS`` (trimmed in level flight and linearised there); the scheduler interpolates
+between them on the horizontal speed (``control.schedule``).
 """
 
 from __future__ import annotations
@@ -26,7 +31,8 @@ from pathlib import Path
 
 import numpy as np
 
-from smoothflight.control.autopilot import A1, B1, OMEGA, P, Q, R, W
+from smoothflight import envelope
+from smoothflight.control.autopilot import A1, B1, OMEGA, P, Q, R, U, W
 from smoothflight.control.pid import PidGains
 
 KD_DEFAULT = 10.0
@@ -53,6 +59,8 @@ class AxisModel:
     """Governor proportional gain per unit δ_t (1/(rad/s))."""
     gov_ti_s: float
     """Governor integral time (s)."""
+    x_u_per_s: float = 0.0
+    """X_u: drag damping of the forward speed (1/s, negative)."""
 
 
 @dataclass(frozen=True)
@@ -106,7 +114,7 @@ def yaw_pid(n_ped: float, n_r: float, omega: float, zeta: float, omega_i: float)
 def design_set(model: AxisModel, spec: LoopSpec) -> dict[str, PidGains]:
     """The gains of every loop (``autopilot.LOOPS``) for one gain set."""
     pos = proportional(spec.omega_pos)
-    vel = integrator_pi(spec.omega_vel, spec.zeta_vel)
+    vel = first_order_pi(1.0, model.x_u_per_s, spec.omega_vel, spec.zeta_vel)
     return {
         "pos_n": pos,
         "pos_e": pos,
@@ -143,20 +151,28 @@ MODE_SETS = {
 }
 """m_0 → gain set. On the ground the loops only track, so they already carry the takeoff set."""
 
+FORWARD_SPEEDS_MPS = (0.0, 5.0, 10.0, envelope.MAX_SPEED_MPS)
+"""Level-flight speeds the forward set is designed at: hover to the fastest level trim of the
+X-Cell model (``smoothflight trim``, ``envelope.MAX_SPEED_MPS``), where the model's coefficients
+move by tens of per cent (Z_w −0.81 → −1.94 1/s, N_r −0.99 → −2.30 1/s)."""
+FORWARD_SET = "forward"
+"""The speed-scheduled set; its design points are named ``forward@V`` (V in m/s)."""
+
 OUTPUT_RANGES = {
-    "pos_n": (-5.0, 5.0),
-    "pos_e": (-5.0, 5.0),
-    "vel_n": (-4.0, 4.0),
-    "vel_e": (-4.0, 4.0),
+    "pos_n": (-envelope.MAX_VELOCITY_COMMAND_MPS, envelope.MAX_VELOCITY_COMMAND_MPS),
+    "pos_e": (-envelope.MAX_VELOCITY_COMMAND_MPS, envelope.MAX_VELOCITY_COMMAND_MPS),
+    "vel_n": (-envelope.MAX_ACCEL_COMMAND_MPS2, envelope.MAX_ACCEL_COMMAND_MPS2),
+    "vel_e": (-envelope.MAX_ACCEL_COMMAND_MPS2, envelope.MAX_ACCEL_COMMAND_MPS2),
     "roll": (-1.0, 1.0),
     "pitch": (-1.0, 1.0),
-    "alt": (-3.0, 3.0),
+    "alt": (-envelope.MAX_CLIMB_COMMAND_MPS, envelope.MAX_CLIMB_COMMAND_MPS),
     "climb": (-1.0, 1.0),
     "yaw": (-1.0, 1.0),
     "gov": (-1.0, 1.0),
 }
-"""Output limits: velocity commands (m/s), acceleration commands (m/s², ≈ 22° of tilt), climb-rate
-commands (m/s) and the normalised sticks."""
+"""Output limits (``smoothflight.envelope``, which the validator checks plans against): velocity
+commands (m/s), acceleration commands (m/s², per axis; the cascade bounds the horizontal vector by
+the same), climb-rate commands (m/s) and the normalised sticks."""
 
 GROUND_COLLECTIVE_FRACTION = 0.8
 """Ground collective as a fraction of the hover trim collective (thrust below the weight)."""
@@ -178,16 +194,26 @@ def _gains_dict(g: PidGains) -> dict[str, float]:
     return {"kp": g.kp, "ti_s": g.ti_s, "td_s": g.td_s, "kd": g.kd}
 
 
+def speed_set_name(speed_mps: float) -> str:
+    """``forward@V``: the forward set designed at V m/s."""
+    return f"{FORWARD_SET}@{speed_mps:g}"
+
+
 def gains_document(
     model: AxisModel,
     trim: dict[str, float | dict[str, float]],
     ground: dict[str, float],
     h_s: float,
     g_mps2: float,
+    forward_models: dict[float, AxisModel],
     specs: dict[str, LoopSpec] = SPECS,
 ) -> dict:
-    """The content of ``data/gains.yaml``: every gain set designed from ``model`` and ``specs``."""
-    sets = {name: design_set(model, spec) for name, spec in specs.items()}
+    """The content of ``data/gains.yaml``: every gain set designed from ``model`` (hover) and
+    ``specs``; the forward set from ``specs["forward"]`` on each of ``forward_models`` (speed → model),
+    scheduled on speed."""
+    sets = {name: design_set(model, spec) for name, spec in specs.items() if name != FORWARD_SET}
+    for speed, forward_model in forward_models.items():
+        sets[speed_set_name(speed)] = design_set(forward_model, specs[FORWARD_SET])
     hover = sets["hover"]
     return {
         "sample_time_s": h_s,
@@ -202,20 +228,26 @@ def gains_document(
             for loop, (lo, hi) in OUTPUT_RANGES.items()
         },
         "sets": {name: {loop: _gains_dict(g) for loop, g in gains.items()} for name, gains in sets.items()},
+        "speed_schedules": {
+            FORWARD_SET: [{"speed_mps": speed, "set": speed_set_name(speed)} for speed in forward_models],
+        },
         "design": {
             "model": dataclasses.asdict(model),
+            "forward_models": {
+                speed_set_name(speed): dataclasses.asdict(m) for speed, m in forward_models.items()
+            },
             "specs": {name: dataclasses.asdict(spec) for name, spec in specs.items()},
         },
     }
 
 
 def axis_model(a: np.ndarray, b: np.ndarray, gov_kp: float, gov_ti_s: float) -> AxisModel:
-    """Per-axis coefficients from the hover linearisation (A, B in the plant's state order, the
-    five δ; rotor speed held by the governor).
+    """Per-axis coefficients from a linearisation (A, B in the plant's state order, the five δ;
+    rotor speed held by the governor).
 
     Roll/pitch: the steady body rate per unit cyclic of the (rate, flap) pair, −(A_sub⁻¹ B_sub)_rate
     (the fast rotor–fuselage dynamics settled, the slow rigid-body motion frozen). Heave: Z_w and
-    Z_col read directly. Yaw: N_r, N_ped.
+    Z_col read directly. Yaw: N_r, N_ped. Speed: X_u.
     """
 
     def steady_rate(rate, flap, stick):
@@ -232,6 +264,7 @@ def axis_model(a: np.ndarray, b: np.ndarray, gov_kp: float, gov_ti_s: float) -> 
         n_ped_radps2=float(b[R, 3]),
         gov_kp=gov_kp,
         gov_ti_s=gov_ti_s,
+        x_u_per_s=float(a[U, U]),
     )
 
 
@@ -246,9 +279,10 @@ def collective_to_pedal(b_open: np.ndarray, i_rot_kg_m2: float, i_zz_kg_m2: floa
 
 
 def design_document() -> dict:
-    """``data/gains.yaml`` regenerated from the packaged plant: hover trim, linearisation, design."""
+    """``data/gains.yaml`` regenerated from the packaged plant: hover trim, linearisation, design,
+    and the forward set's level-flight trims and linearisations at ``FORWARD_SPEEDS_MPS``."""
     from smoothflight.plant import params as prm
-    from smoothflight.plant.trim import linearise, trim
+    from smoothflight.plant.trim import linearise, trim, trim_sweep
 
     vehicle = prm.load_params()
     params = prm.to_array(vehicle)
@@ -259,6 +293,10 @@ def design_document() -> dict:
     gov_kp = 2.0 * vehicle.governor_kp_s_per_rad
     gov_ti_s = vehicle.governor_kp_s_per_rad / vehicle.governor_ki_per_rad
     model = axis_model(closed.A, closed.B, gov_kp, gov_ti_s)
+    forward_models = {}
+    for level in trim_sweep(FORWARD_SPEEDS_MPS, params):
+        lin = linearise(level, params, governor=True)
+        forward_models[float(level.speed_mps)] = axis_model(lin.A, lin.B, gov_kp, gov_ti_s)
     c = point.controls
     sticks = {"col": c[0], "lon": c[1], "lat": c[2], "ped": c[3], "t": 2.0 * point.throttle - 1.0}
     trim_doc = {
@@ -276,7 +314,7 @@ def design_document() -> dict:
     col_ground = GROUND_COLLECTIVE_FRACTION * float(c[0])
     ped_ground = float(c[3]) + trim_doc["ped_per_col"] * (col_ground - float(c[0]))
     ground = {"col": col_ground, "lon": 0.0, "lat": 0.0, "ped": ped_ground, "t": sticks["t"]}
-    return gains_document(model, trim_doc, ground, 0.02, vehicle.gravity_m_s2)
+    return gains_document(model, trim_doc, ground, 0.02, vehicle.gravity_m_s2, forward_models)
 
 
 HEADER = """\

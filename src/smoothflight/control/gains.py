@@ -1,7 +1,8 @@
 """The autopilot's parameters as data: ``data/gains.yaml``, ``data/rotor_speed.yaml``,
 ``data/spin.yaml`` ↔ ``AutopilotConfig``.
 
-``gains.yaml`` holds the gain sets (one PidGains per loop), which set each flight mode uses, the
+``gains.yaml`` holds the gain sets (one PidGains per loop), the sets scheduled on speed (design
+speeds and the set designed at each), which set each flight mode uses, the
 transition time, the output limits and anti-windup constants, the hover trim and the design
 inputs it was generated from (``python -m smoothflight.control.design`` rewrites it).
 ``rotor_speed.yaml`` holds the climb loop flown on rotor speed when the collective is stuck (its
@@ -63,6 +64,7 @@ TOP_KEYS = (
     "ground",
     "limits",
     "sets",
+    "speed_schedules",
     "design",
 )
 TRIM_KEYS = ("sticks", "phi_rad", "theta_rad", "omega_radps", "ped_per_col")
@@ -87,6 +89,24 @@ def _limits(source: str, item: str, value: Any, h_s: float) -> PidLimits:
     raw = _mapping(source, item, value, LIMIT_KEYS)
     limits = PidLimits(*(_number(source, f"{item}.{k}", raw[k]) for k in LIMIT_KEYS))
     return check_limits(limits, h_s, source, item)
+
+
+def _speed_schedules(source: str, value: Any) -> dict[str, tuple[tuple[float, str], ...]]:
+    """``speed_schedules``: name → list of {speed_mps, set}, the design speeds rising."""
+    if not isinstance(value, Mapping):
+        raise ControlError(source, "must be a mapping of speed-scheduled gain sets", "speed_schedules")
+    schedules = {}
+    for name, points in value.items():
+        item = f"speed_schedules.{name}"
+        if not isinstance(points, list) or not points:
+            raise ControlError(source, "must be a non-empty list of {speed_mps, set}", item)
+        pairs = []
+        for k, point in enumerate(points):
+            raw = _mapping(source, f"{item}[{k}]", point, ("speed_mps", "set"))
+            speed = _number(source, f"{item}[{k}].speed_mps", raw["speed_mps"])
+            pairs.append((speed, str(raw["set"])))
+        schedules[str(name)] = tuple(pairs)
+    return schedules
 
 
 def rotor_speed_from_dict(data: Any, source: str, h_s: float, omega_nom: float) -> RotorSpeedClimb:
@@ -166,6 +186,7 @@ def config_from_dict(
     for name, loops in sets_raw.items():
         loops = _mapping(source, f"sets.{name}", loops, LOOPS)
         sets[str(name)] = tuple(_gains(source, f"sets.{name}.{loop}", loops[loop]) for loop in LOOPS)
+    schedules = _speed_schedules(source, top["speed_schedules"])
     limits_raw = _mapping(source, "limits", top["limits"], LOOPS)
     limits = [_limits(source, f"limits.{loop}", limits_raw[loop], h_s) for loop in LOOPS]
     trim_raw = _mapping(source, "trim", top["trim"], TRIM_KEYS)
@@ -179,6 +200,7 @@ def config_from_dict(
             sets,
             tuple(str(modes[m]) for m in MODE_NAMES),
             _number(source, "transition_s", top["transition_s"]),
+            schedules,
         )
     except ControlError as error:
         raise ControlError(source, error.rule, error.item) from None

@@ -8,12 +8,19 @@ spline of Eq. 2 with tension α = 0:
 
 A mode change in the middle of a transition starts a new one from the parameters reached, so every
 parameter stays continuous. A loop whose Ti is inf (no integral action) in both sets keeps it.
+
+A gain set may be scheduled on speed (``GainTable.speed_schedules``): sets designed at a few
+forward speeds, and the gains at speed V are their piecewise-linear interpolation in V (held
+beyond the first and last design speed). The scheduler follows the vehicle's horizontal speed,
+re-interpolating once it has moved by ``SPEED_QUANTUM_MPS`` since the last time.
 """
 
 from __future__ import annotations
 
+import bisect
+import itertools
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from smoothflight.control.pid import ControlError, PidGains
 from smoothflight.trajectory.segment import Cubic, horner
@@ -35,6 +42,11 @@ MODE_NAMES = (
 )
 """The flight modes m_0 = 0 … 9 (§6, ARCHITECTURE.md), by index."""
 
+SPEED_QUANTUM_MPS = 0.25
+"""A speed-scheduled set is re-interpolated once the speed has moved this far: the gains change by
+a few per cent between design speeds 5 m/s apart, so finer steps buy nothing and cost a blend of
+every loop each tick of an acceleration."""
+
 
 def hermite_blend(tau: float) -> float:
     """h(τ) = 3τ² − 2τ³ for τ clipped to [0, 1] (§5, α = 0)."""
@@ -55,12 +67,26 @@ class GainTable:
     """Gain-set name for m_0 = 0 … 9."""
     transition_s: float
     """T_transition (s): the duration of a Hermite gain transition; 0 switches at once."""
+    speed_schedules: Mapping[str, tuple[tuple[float, str], ...]] = field(default_factory=dict)
+    """Gain sets scheduled on speed, by name: (design speed in m/s, set name) pairs, speeds rising."""
 
     def __post_init__(self) -> None:
         if len(self.mode_sets) != len(MODE_NAMES):
             raise ControlError("gain table", f"needs a gain set for each of the {len(MODE_NAMES)} modes")
+        for name, points in self.speed_schedules.items():
+            if name in self.sets:
+                raise ControlError("gain table", "a speed schedule may not share a gain set's name", name)
+            if not points:
+                raise ControlError("gain table", "a speed schedule needs at least one design speed", name)
+            speeds = [speed for speed, _ in points]
+            if speeds[0] < 0.0 or not all(a < b for a, b in itertools.pairwise(speeds)):
+                raise ControlError("gain table", f"design speeds must rise from ≥ 0 m/s, got {speeds}", name)
+            for _, set_name in points:
+                if set_name not in self.sets:
+                    rule = f"speed schedule uses unknown gain set {set_name!r}"
+                    raise ControlError("gain table", rule, name)
         for mode, name in zip(MODE_NAMES, self.mode_sets, strict=True):
-            if name not in self.sets:
+            if name not in self.sets and name not in self.speed_schedules:
                 raise ControlError("gain table", f"mode uses unknown gain set {name!r}", mode)
         for name, gains in self.sets.items():
             if len(gains) != len(self.loops):
@@ -75,16 +101,35 @@ class GainTable:
         if not self.transition_s >= 0.0:
             raise ControlError("gain table", f"transition time must be ≥ 0 s, got {self.transition_s!r}")
 
+    def gains_at(self, name: str, speed_mps: float) -> tuple[PidGains, ...]:
+        """Set ``name``'s gains; for a speed schedule, interpolated linearly at ``speed_mps``."""
+        points = self.speed_schedules.get(name)
+        if points is None:
+            return self.sets[name]
+        speeds = [speed for speed, _ in points]
+        upper = bisect.bisect_right(speeds, speed_mps)
+        if upper == 0:
+            return self.sets[points[0][1]]
+        if upper == len(points):
+            return self.sets[points[-1][1]]
+        (v0, name0), (v1, name1) = points[upper - 1], points[upper]
+        fraction = (speed_mps - v0) / (v1 - v0)
+        return tuple(
+            _blend(g0, g1, fraction) for g0, g1 in zip(self.sets[name0], self.sets[name1], strict=True)
+        )
+
 
 class SchedulerState:
     """The set being approached, the parameters at the last switch and now, the loops whose
     parameters differ between the two, and the ticks since the switch."""
 
-    __slots__ = ("changing", "current", "set_name", "start", "target", "ticks")
+    __slots__ = ("changing", "current", "set_name", "speed", "start", "target", "ticks")
 
-    def __init__(self, table: GainTable, m0: int) -> None:
+    def __init__(self, table: GainTable, m0: int, speed_mps: float = 0.0) -> None:
         self.set_name = table.mode_sets[m0]
-        self.target = table.sets[self.set_name]
+        self.speed = speed_mps
+        """The speed the target was interpolated at (a speed-scheduled set)."""
+        self.target = table.gains_at(self.set_name, speed_mps)
         self.start = self.target
         self.current = self.target
         self.changing: tuple[int, ...] = ()
@@ -104,22 +149,38 @@ def _blend(g0: PidGains, g1: PidGains, h: float) -> PidGains:
     ))
 
 
-def schedule_step(table: GainTable, state: SchedulerState, m0: int, h_s: float) -> tuple[PidGains, ...]:
-    """The gains of every loop for this tick in mode ``m0``; advances ``state`` by one sample h_s.
+def _changing(start: tuple[PidGains, ...], target: tuple[PidGains, ...]) -> tuple[int, ...]:
+    return tuple(j for j, (a, b) in enumerate(zip(start, target, strict=True)) if a != b)
+
+
+def schedule_step(
+    table: GainTable, state: SchedulerState, m0: int, h_s: float, speed_mps: float = 0.0
+) -> tuple[PidGains, ...]:
+    """The gains of every loop for this tick in mode ``m0`` at horizontal speed ``speed_mps``;
+    advances ``state`` by one sample h_s.
 
     At the tick of a mode change the parameters are still those reached (τ = 0); they arrive at the
-    new set T_transition later.
+    new set T_transition later. A speed-scheduled target follows the speed (in steps of
+    ``SPEED_QUANTUM_MPS``), during a transition as after it.
     """
     name = table.mode_sets[m0]
     if name != state.set_name:
         state.set_name = name
         state.start = state.current
-        state.target = table.sets[name]
-        state.changing = tuple(
-            j for j, (a, b) in enumerate(zip(state.start, state.target, strict=True)) if a != b
-        )
+        state.speed = speed_mps
+        state.target = table.gains_at(name, speed_mps)
+        state.changing = _changing(state.start, state.target)
         state.ticks = 0
         return state.current
+    if name in table.speed_schedules and abs(speed_mps - state.speed) >= SPEED_QUANTUM_MPS:
+        state.speed = speed_mps
+        settled = state.current is state.target
+        state.target = table.gains_at(name, speed_mps)
+        if settled:
+            # A PID retuned between ticks moves no output (control.pid), so no transition is needed.
+            state.current = state.target
+            return state.current
+        state.changing = _changing(state.start, state.target)
     if state.current is state.target:
         return state.current
     state.ticks += 1
