@@ -14,6 +14,7 @@ import reprlib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
+from smoothflight import envelope
 from smoothflight.errors import MissionError
 
 V_EPSILON = 0.01
@@ -225,6 +226,13 @@ def _validate_settings(settings: Settings, source: str) -> None:
                 raise MissionError(source, f"'reserve' must not be negative, got {value}", "settings")
         elif value <= 0.0:
             raise MissionError(source, f"'{key}' must be positive, got {value}", "settings")
+    if settings.max_speed_mps > envelope.MAX_SPEED_MPS:
+        raise MissionError(
+            source,
+            f"'max_speed' {settings.max_speed_mps} m/s is above the {envelope.MAX_SPEED_MPS:g} m/s the"
+            " autopilot's gains are designed up to (the X-Cell's fastest level trim)",
+            "settings",
+        )
     if settings.reserve_s >= settings.endurance_s:
         raise MissionError(
             source,
