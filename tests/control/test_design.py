@@ -52,7 +52,7 @@ def flatten(tree, prefix=""):
         yield prefix, tree
 
 
-def test_shipped_gains_are_what_the_design_regenerates():
+def test_shipped_gains_are_in_sync_with_what_the_design_regenerates():
     # Equal to 1e-6 relative: the plant's trim is a numerical solve, so the last digits may move.
     shipped = dict(
         flatten(yaml.safe_load(resources.files("smoothflight").joinpath("data", "gains.yaml").read_text()))
@@ -64,3 +64,39 @@ def test_shipped_gains_are_what_the_design_regenerates():
             assert regenerated[key] == pytest.approx(value, rel=1e-6, abs=1e-9), key
         else:
             assert regenerated[key] == value, key
+
+
+def test_the_velocity_pi_places_the_poles_with_the_drag_damping():
+    x_u = -0.21
+    g = first_order_pi(1.0, x_u, 1.0, 0.8)
+    poles = np.roots([1.0, -x_u + g.kp, g.kp / g.ti_s])
+    assert np.sort_complex(poles) == pytest.approx(np.sort_complex(np.roots([1, 1.6, 1.0])))
+
+
+@pytest.mark.parametrize("speed", [5.0, 14.5])
+def test_each_forward_set_places_its_poles_on_the_linearisation_at_its_speed(speed):
+    from smoothflight.plant import params as prm
+    from smoothflight.plant import state as st
+    from smoothflight.plant.trim import linearise, trim
+
+    shipped = yaml.safe_load(resources.files("smoothflight").joinpath("data", "gains.yaml").read_text())
+    params = prm.to_array(prm.load_params())
+    lin = linearise(trim(speed, params), params, governor=True)
+    z_w, k_col, n_r, n_ped = lin.A[st.W, st.W], -lin.B[st.W, 0], lin.A[st.R, st.R], lin.B[st.R, 3]
+    spec = shipped["design"]["specs"]["forward"]
+    gains = shipped["sets"][f"forward@{speed:g}"]
+    climb = gains["climb"]
+    kp, ti = climb["kp"], climb["ti_s"]
+    climb_poles = np.sort_complex(np.roots([1.0, -z_w + k_col * kp, k_col * kp / ti]))
+    omega, zeta = spec["omega_climb"], spec["zeta_climb"]
+    assert climb_poles == pytest.approx(np.sort_complex(np.roots([1, 2 * zeta * omega, omega**2])), rel=1e-6)
+    yaw = gains["yaw"]
+    kp, ti, td = yaw["kp"], yaw["ti_s"], yaw["td_s"]
+    poles = np.roots([1.0, -n_r + n_ped * kp * td, n_ped * kp, n_ped * kp / ti])
+    omega, zeta = spec["omega_yaw"], spec["zeta_yaw"]
+    wanted = np.roots(np.polymul([1, 2 * zeta * omega, omega**2], [1, spec["omega_yaw_i"]]))
+    assert np.sort_complex(poles) == pytest.approx(np.sort_complex(wanted), rel=1e-6)
+    # The hover set on the same model misses the spec: at speed the heave damping has grown.
+    hover = shipped["sets"]["hover"]["climb"]
+    hover_poles = np.roots([1.0, -z_w + k_col * hover["kp"], k_col * hover["kp"] / hover["ti_s"]])
+    assert np.abs(np.sort_complex(hover_poles) - climb_poles).max() > 0.1

@@ -50,8 +50,8 @@ def write(tmp_path, data):
         (lambda d: d["trim"]["sticks"].update(col=1.5), "trim.sticks.col", "[−1, 1]"),
         (lambda d: d.update(extra=1), None, "unknown key 'extra'"),
         (lambda d: d["speed_schedules"]["forward"][1].update(speed_mps=0.0), "forward", "must rise"),
-        (lambda d: d["speed_schedules"]["forward"][0].update(set="fast"), "forward", "unknown gain set 'fast'"),
-        (lambda d: d["speed_schedules"]["forward"][0].pop("set"), "speed_schedules.forward[0]", "missing set"),
+        (lambda d: d["speed_schedules"]["forward"][0].update(set="x"), "forward", "unknown gain set 'x'"),
+        (lambda d: d["speed_schedules"]["forward"][0].pop("set"), "speed_schedules.forward[0]", "missing"),
         (lambda d: d["speed_schedules"].update(hover=[]), "speed_schedules.hover", "non-empty list"),
     ],
 )

@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from smoothflight.control.pid import ControlError, PidGains, PidLimits, PidState, pid_step
 from smoothflight.control.schedule import (
     MODE_NAMES,
+    SPEED_QUANTUM_MPS,
     GainTable,
     SchedulerState,
     hermite_blend,
@@ -142,3 +143,57 @@ def test_table_refuses_unknown_sets_missing_loops_and_mixed_integral_action():
 def test_mode_names_follow_the_architecture():
     assert MODE_NAMES.index("Hover") == 4 and MODE_NAMES.index("Pilot_assist") == 8
     assert MODE_NAMES[0] == "Off" and MODE_NAMES[9] == "End"
+
+
+def speed_table(transition_s=1.0):
+    sets = {
+        "hover": (PidGains(1.0, INF, 0.1, 10.0), PidGains(0.5, 2.0, 0.0, 10.0)),
+        "slow": (PidGains(2.0, INF, 0.2, 10.0), PidGains(1.0, 1.0, 0.0, 10.0)),
+        "fast": (PidGains(4.0, INF, 0.1, 10.0), PidGains(0.5, 3.0, 0.0, 10.0)),
+    }
+    modes = ("hover",) * 5 + ("forward",) + ("hover",) * 4
+    return GainTable(("a", "b"), sets, modes, transition_s, {"forward": ((0.0, "slow"), (10.0, "fast"))})
+
+
+@given(st.floats(-5.0, 30.0))
+def test_a_speed_scheduled_set_is_the_linear_interpolation_held_beyond_its_ends(speed):
+    t = speed_table()
+    fraction = min(max(speed / 10.0, 0.0), 1.0)
+    a, b = t.gains_at("forward", speed)
+    assert a.kp == pytest.approx(2.0 + 2.0 * fraction) and a.td_s == pytest.approx(0.2 - 0.1 * fraction)
+    assert a.ti_s == INF
+    assert b.kp == pytest.approx(1.0 - 0.5 * fraction) and b.ti_s == pytest.approx(1.0 + 2.0 * fraction)
+
+
+def test_in_the_scheduled_mode_the_gains_follow_the_speed_in_quantum_steps():
+    t = speed_table(transition_s=0.0)
+    state = SchedulerState(t, 5, speed_mps=4.0)
+    assert schedule_step(t, state, 5, H, 4.0)[0].kp == pytest.approx(2.8)
+    # Below the quantum nothing moves; at it the gains are those of the new speed, at once.
+    assert schedule_step(t, state, 5, H, 4.0 + 0.9 * SPEED_QUANTUM_MPS)[0].kp == pytest.approx(2.8)
+    assert schedule_step(t, state, 5, H, 6.0)[0].kp == pytest.approx(3.2)
+    assert schedule_step(t, state, 5, H, 20.0)[0].kp == pytest.approx(4.0)
+
+
+def test_a_transition_into_the_scheduled_set_arrives_at_the_gains_of_the_speed_flown():
+    t = speed_table(transition_s=1.0)
+    state = SchedulerState(t, 4)
+    schedule_step(t, state, 5, H, 5.0)
+    for _ in range(24):
+        schedule_step(t, state, 5, H, 5.0)
+    halfway = schedule_step(t, state, 5, H, 5.0)[0].kp
+    assert halfway == pytest.approx(1.0 + (3.0 - 1.0) * hermite_blend(0.5))
+    for _ in range(40):
+        gains = schedule_step(t, state, 5, H, 8.0)
+    assert gains[0].kp == pytest.approx(3.6) and gains[1].ti_s == pytest.approx(2.6)
+
+
+def test_speed_schedules_refuse_unknown_sets_and_speeds_that_do_not_rise():
+    sets = {"hover": (PidGains(1.0, INF, 0.0, 10.0),)}
+    modes = ("hover",) * 5 + ("forward",) + ("hover",) * 4
+    with pytest.raises(ControlError, match="unknown gain set 'x'"):
+        GainTable(("a",), sets, modes, 1.0, {"forward": ((0.0, "x"),)})
+    with pytest.raises(ControlError, match="must rise"):
+        GainTable(("a",), sets, modes, 1.0, {"forward": ((5.0, "hover"), (5.0, "hover"))})
+    with pytest.raises(ControlError, match="unknown gain set 'forward'"):
+        GainTable(("a",), sets, modes, 1.0)
