@@ -126,10 +126,15 @@ def test_home_rules(home, fragment):
         ({"takeoff_speed": 3, "max_speed": 2}, "'takeoff_speed' 3.0 m/s is above 'max_speed' 2.0 m/s"),
         ({"landing_speed": 3, "max_speed": 2}, "'landing_speed' 3.0 m/s is above 'max_speed' 2.0 m/s"),
         ({"max_lateral_accel": 0}, "'max_lateral_accel' must be positive"),
+        ({"max_speed": 14.6}, "'max_speed' 14.6 m/s is above the 14.5 m/s the autopilot's gains"),
     ],
 )
 def test_settings_rules(settings, fragment):
     _refused(_document(**settings), "settings", fragment)
+
+
+def test_max_speed_may_reach_the_autopilots_envelope():
+    assert mission_from_mapping(_document(max_speed=14.5), "m.yaml").settings.max_speed_mps == 14.5
 
 
 def test_settings_must_be_finite_when_built_in_code():
