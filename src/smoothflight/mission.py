@@ -38,8 +38,8 @@ class Settings:
     takeoff_speed_mps: float = 1.0
     landing_speed_mps: float = 0.5
     max_lateral_accel_mps2: float = 2.0
-    """a_lat of the tightest turn, R = v² / a_lat: half the ±4 m/s² the autopilot's velocity loops
-    may command (data/gains.yaml), the rest kept for tracking; about an 11.5° bank."""
+    """a_lat of the tightest turn, R = v² / a_lat: a third of the 6 m/s² the autopilot's velocity
+    loops may command (``smoothflight.envelope``), the rest kept for tracking; about an 11.5° bank."""
 
 
 SETTING_KEYS = {
