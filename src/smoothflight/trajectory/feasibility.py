@@ -57,7 +57,7 @@ def check_envelope(plan: Plan) -> None:
                     mission.source,
                     f"the reference velocity jumps by {jump:.3g} m/s here, more than the"
                     f" {jump_max:.3g} m/s the autopilot follows within {envelope.MAX_FOLLOW_LAG_M:g} m"
-                    " (lower the speed change, or fly a ramp or catmull-rom --speed: --config nr, sr, ss)",
+                    " (lower the speeds there, or smooth the speed and the path: --config sr or ss)",
                     mission.label(index),
                 )
     _check_climb_rates(plan)
