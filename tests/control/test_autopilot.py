@@ -296,3 +296,30 @@ def test_a_reference_reset_tick_holds_the_sticks_last_applied_and_the_next_tick_
         outputs.append(ap.applied())
     assert outputs[0] == before
     assert max(abs(a - b) for a, b in zip(outputs[1], before, strict=True)) < 2e-3
+
+
+@pytest.mark.parametrize("bearing_deg", [0.0, 45.0, 135.0])
+def test_the_acceleration_command_is_bounded_as_a_horizontal_vector(config, bearing_deg):
+    # 100 m off in any direction at rest: the velocity loops saturate. With ψ = 0 the heading
+    # frame is NED, so φ_ref − φ_trim = a_e / g and θ_trim − θ_ref = a_n / g: |a| is the limit,
+    # along the bearing, diagonally as on an axis.
+    bearing = math.radians(bearing_deg)
+    ap = AutopilotState(config, FOLLOW)
+    x_fsm = (100 * math.cos(bearing), 100 * math.sin(bearing), -10.0)
+    step(config, ap, vehicle(config), x_fsm=x_fsm, m0=FOLLOW)
+    g, a_max = config.g_mps2, config.limits[LOOPS.index("vel_n")].u_max
+    a_n = (config.trim.theta_rad - ap.theta_ref) * g
+    a_e = (ap.phi_ref - config.trim.phi_rad) * g
+    assert math.hypot(a_n, a_e) == pytest.approx(a_max)
+    assert math.atan2(a_e, a_n) == pytest.approx(bearing)
+
+
+def test_the_velocity_command_reaches_the_envelopes_speed(config):
+    # Flying the reference at 14.5 m/s from 2 m behind: the position loop asks more than 14.5 m/s
+    # (a velocity command clipped at the reference speed could never catch up).
+    ap = AutopilotState(config, FOLLOW)
+    state = vehicle(config, x=-2.0, u=14.5)
+    for _ in range(3):
+        step(config, ap, state, x_fsm=(0.0, 0.0, -10.0), v_fsm=(14.5, 0.0, 0.0), m0=FOLLOW)
+    # v_cmd = 14.5 + Kp_x · 2 m > v: the velocity loop asks to speed up, nose down.
+    assert ap.theta_ref < config.trim.theta_rad
