@@ -132,6 +132,10 @@
   item: settings
   rule: '''max_speed'' must be finite, got nan'
   why: .NAN in a setting
+- file: settings_max_speed_above_envelope.yaml
+  item: settings
+  rule: '''max_speed'' 20.0 m/s is above the 14.5 m/s the autopilot''s gains are designed up to'
+  why: beyond the fastest level trim the forward gains are designed at
 - file: settings_negative_max_speed.yaml
   item: settings
   rule: '''max_speed'' must be positive, got -1.0'
@@ -250,6 +254,19 @@
   args:
   - --speed
   - catmull-rom
+- file: fly_velocity_jump.yaml
+  item: waypoint 2
+  rule: the reference velocity jumps by 10 m/s here, more than the 7.74 m/s the autopilot follows
+  why: a step speed schedule leaves the hover at 10 m/s; the vehicle would fall 10.9 m behind
+  commands: *id001
+  args:
+  - --speed
+  - step
+- file: fly_climb_rate.yaml
+  item: waypoint 3
+  rule: the reference climbs or descends at up to 3.16 m/s on the way here, more than the 2.5 m/s
+  why: 100 m up over a 316 m leg at up to 10 m/s
+  commands: *id001
 - file: json_truncated.json
   item: line 1
   rule: 'not valid JSON: Unterminated string'

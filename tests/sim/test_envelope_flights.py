@@ -16,6 +16,7 @@ from smoothflight.sim.check import flight_problems
 from smoothflight.sim.configurations import CONFIGURATIONS, configuration
 from smoothflight.sim.loop import SimSettings, fly
 from smoothflight.trajectory.build import build_plan
+from smoothflight.trajectory.feasibility import check_envelope
 
 
 def straight(v: float, length_m: float = 300.0):
@@ -32,6 +33,7 @@ def straight(v: float, length_m: float = 300.0):
 @pytest.mark.parametrize("v", [8.0, 10.0])
 def test_a_fast_straight_line_flies_to_completion(v, config):
     plan = build_plan(straight(v), configuration(config).options())
+    check_envelope(plan)
     flight = fly(plan, SimSettings(seed=0))
     assert flight_problems(flight.log, lands=True, flies=True) == []
     # It flew the speed asked (a step schedule's lag is caught up faster still).
@@ -73,6 +75,7 @@ def test_a_random_mission_flies_under_every_configuration_or_is_refused_in_one_l
     for name in CONFIGURATIONS:
         try:
             plan = build_plan(mission, configuration(name).options())
+            check_envelope(plan)
         except MissionError as error:
             assert "\n" not in str(error) and str(error).startswith("random.yaml: waypoint ")
             continue

@@ -9,13 +9,20 @@ import pytest
 from smoothflight import envelope
 from smoothflight.errors import MissionError
 from smoothflight.mission import Settings, Waypoint, make_mission
-from smoothflight.trajectory.build import build_plan
+from smoothflight.trajectory.build import build_plan as build
+from smoothflight.trajectory.feasibility import check_envelope
 from smoothflight.trajectory.plan import PlanOptions, PositionMode, SpeedMode
 
 NN = PlanOptions(position=PositionMode.LINEAR, speed=SpeedMode.STEP)
 NR = PlanOptions(position=PositionMode.LINEAR, speed=SpeedMode.RAMP)
 SR = PlanOptions(position=PositionMode.CARDINAL, speed=SpeedMode.RAMP)
 FAST = Settings(max_speed_mps=envelope.MAX_SPEED_MPS)
+
+
+def build_plan(mission, options):
+    plan = build(mission, options)
+    check_envelope(plan)
+    return plan
 
 
 def line(v, climb_m=0.0):

@@ -38,6 +38,7 @@ from smoothflight.sim.loop import Flight, SimSettings, fly
 from smoothflight.sim.metrics import EFFORT_KEYS, ERROR_KEYS, estimate_metrics, flight_metrics
 from smoothflight.sim.plot import write_flight_plot
 from smoothflight.trajectory.build import build_plan
+from smoothflight.trajectory.feasibility import check_envelope
 from smoothflight.trajectory.plan import PlanOptions
 from smoothflight.trajectory.render import sample_plan
 
@@ -177,6 +178,7 @@ def run(args: argparse.Namespace) -> int:
     if args.geojson and mission.home is None:
         raise MissionError(mission.source, "GeoJSON needs a geodetic home: the mission has none", "home")
     plan = build_plan(mission, options)
+    check_envelope(plan)
     flight = fly(plan, settings, realtime=args.realtime)
     if args.geojson:
         flown = np.column_stack([flight.log["x"], flight.log["y"], flight.log["z"]])

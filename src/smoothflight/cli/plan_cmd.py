@@ -8,6 +8,7 @@ import argparse
 from smoothflight.cli.mission_args import add_mission_arguments, load_for_flight
 from smoothflight.cli.smoothing_args import add_smoothing_arguments, options_from_args
 from smoothflight.trajectory.build import build_plan
+from smoothflight.trajectory.feasibility import check_envelope
 from smoothflight.trajectory.plan import Plan, PositionMode
 from smoothflight.trajectory.serialise import plan_to_json
 
@@ -65,6 +66,7 @@ def run(args: argparse.Namespace) -> int:
 
         plot_format(args.plot)
     plan = build_plan(load_for_flight(args), options)
+    check_envelope(plan)
     if args.geojson:
         from smoothflight.formats.geojson import write_geojson
         from smoothflight.trajectory.render import sample_plan

@@ -18,6 +18,7 @@ from smoothflight.cli.values import bounded_float
 from smoothflight.fsm import FsmConfig, Mode
 from smoothflight.fsm.render import COLUMNS, Rendering, flight_time_s, render_plan, visits
 from smoothflight.trajectory.build import build_plan
+from smoothflight.trajectory.feasibility import check_envelope
 
 TS_RANGE_S = (1e-4, 1.0)
 """``--ts`` accepts sample times in this range (s): the paper flies 0.02 s."""
@@ -60,7 +61,9 @@ def run(args: argparse.Namespace) -> int:
     options = options_from_args(args)
     config = FsmConfig(ts_s=parse_ts(args.ts), render=render_mode_from_args(args))
     mission = load_for_flight(args)
-    rendering = render_plan(build_plan(mission, options), config)
+    plan = build_plan(mission, options)
+    check_envelope(plan)
+    rendering = render_plan(plan, config)
     if args.csv:
         atomic_write_text(args.csv, csv_text(rendering))
     if args.plot:

@@ -16,7 +16,6 @@ import numpy as np
 
 from smoothflight.errors import MissionError
 from smoothflight.mission import Mission, Waypoint
-from smoothflight.trajectory.feasibility import check_envelope
 from smoothflight.trajectory.length import segment_lengths
 from smoothflight.trajectory.plan import Plan, PlanOptions, PositionMode
 from smoothflight.trajectory.segment import Segment, SegmentKind
@@ -79,8 +78,7 @@ def _segments(
 
 def build_plan(mission: Mission, options: PlanOptions = DEFAULT_OPTIONS) -> Plan:
     """Smooth ``mission`` into a :class:`Plan`; refuses it when the predicted time, hovers
-    included, exceeds the endurance less the reserve (§5), or when the autopilot could not follow
-    it (``feasibility.check_envelope``)."""
+    included, exceeds the endurance less the reserve (§5)."""
     points = mission.waypoints
     settings = mission.settings
     last_airborne = len(points) - 2 if mission.lands else len(points) - 1
@@ -116,7 +114,6 @@ def build_plan(mission: Mission, options: PlanOptions = DEFAULT_OPTIONS) -> Plan
         hover_times=mission.hover_times,
     )
     check_endurance(plan)
-    check_envelope(plan)
     return plan
 
 

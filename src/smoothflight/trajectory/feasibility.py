@@ -6,6 +6,9 @@ jump at a waypoint; the vehicle then falls behind (or runs ahead) by ``envelope.
 the jump, and past ``envelope.max_velocity_jump_mps()`` that lag would take it near the health
 monitor's distance limit. The altitude loop's climb-rate command is limited, so a segment may not
 climb or descend faster than ``envelope.MAX_CLIMB_RATE_MPS``.
+
+Like ``mission.check_turns`` this is a rule for flying, applied by the commands that fly or
+render a plan, not by ``build_plan``: a plan is still a plan, and its algebra is tested on any.
 """
 
 from __future__ import annotations
