@@ -14,6 +14,7 @@ import reprlib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
+from smoothflight import envelope
 from smoothflight.errors import MissionError
 
 V_EPSILON = 0.01
@@ -37,8 +38,8 @@ class Settings:
     takeoff_speed_mps: float = 1.0
     landing_speed_mps: float = 0.5
     max_lateral_accel_mps2: float = 2.0
-    """a_lat of the tightest turn, R = v² / a_lat: half the ±4 m/s² the autopilot's velocity loops
-    may command (data/gains.yaml), the rest kept for tracking; about an 11.5° bank."""
+    """a_lat of the tightest turn, R = v² / a_lat: a third of the 6 m/s² the autopilot's velocity
+    loops may command (``smoothflight.envelope``), the rest kept for tracking; about an 11.5° bank."""
     descent_height_m: float = 1.0
     """The landing hands over from the landing segment (WP_land) to Descent at this height (§6.5)."""
     descent_speed_mps: float = 0.3
@@ -234,6 +235,13 @@ def _validate_settings(settings: Settings, source: str) -> None:
                 raise MissionError(source, f"'{key}' must not be negative, got {value}", "settings")
         elif value <= 0.0:
             raise MissionError(source, f"'{key}' must be positive, got {value}", "settings")
+    if settings.max_speed_mps > envelope.MAX_SPEED_MPS:
+        raise MissionError(
+            source,
+            f"'max_speed' {settings.max_speed_mps} m/s is above the {envelope.MAX_SPEED_MPS:g} m/s the"
+            " autopilot's gains are designed up to (the X-Cell's fastest level trim)",
+            "settings",
+        )
     if settings.reserve_s >= settings.endurance_s:
         raise MissionError(
             source,

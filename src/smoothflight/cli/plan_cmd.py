@@ -9,6 +9,7 @@ from smoothflight.atomic import require_folder
 from smoothflight.cli.mission_args import add_mission_arguments, load_for_flight
 from smoothflight.cli.smoothing_args import add_smoothing_arguments, options_from_args
 from smoothflight.trajectory.build import build_plan
+from smoothflight.trajectory.feasibility import check_envelope
 from smoothflight.trajectory.plan import Plan
 from smoothflight.trajectory.serialise import plan_to_json
 
@@ -69,6 +70,7 @@ def run(args: argparse.Namespace) -> int:
         if output:
             require_folder(output)
     plan = build_plan(load_for_flight(args), options)
+    check_envelope(plan)
     if args.geojson:
         from smoothflight.formats.geojson import write_geojson
         from smoothflight.trajectory.render import sample_plan
