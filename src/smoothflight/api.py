@@ -27,6 +27,7 @@ from smoothflight.sim.loop import fly as fly_plan
 from smoothflight.sim.metrics import Metrics, flight_metrics
 from smoothflight.sim.vehicle import Vehicle, load_vehicle
 from smoothflight.trajectory.build import build_plan
+from smoothflight.trajectory.feasibility import check_envelope
 from smoothflight.trajectory.plan import Plan, PlanOptions, PositionMode
 
 __all__ = ["ApiError", "Flight", "campaign", "fly", "load_mission", "plan", "trim"]
@@ -70,8 +71,11 @@ def plan(
     ends: str = "extrapolate",
     alpha: float | None = None,
 ) -> Plan:
-    """The smoothed plan (§5) of a mission or a mission file, as ``smoothflight plan`` builds it."""
-    return build_plan(_mission(mission), plan_options(position, speed, ends, alpha))
+    """The smoothed plan (§5) of a mission or a mission file, as ``smoothflight plan`` builds it,
+    refused (MissionError) where the autopilot could not follow it (``trajectory.feasibility``)."""
+    built = build_plan(_mission(mission), plan_options(position, speed, ends, alpha))
+    check_envelope(built)
+    return built
 
 
 @dataclass(frozen=True)
@@ -112,7 +116,9 @@ def _smoothing(options: PlanOptions) -> str:
 def _plan_for(what: Plan | Mission | str | Path, config: str | None) -> Plan:
     if not isinstance(what, Plan):
         options = configuration(config).options() if config is not None else plan_options()
-        return build_plan(_mission(what), options)
+        built = build_plan(_mission(what), options)
+        check_envelope(built)
+        return built
     if config is not None:
         wanted, given = configuration(config).options(what.options.ends), what.options
         if (wanted.position, wanted.speed) != (given.position, given.speed) or (
