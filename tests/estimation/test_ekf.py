@@ -16,6 +16,7 @@ from smoothflight.estimation import ekf
 from smoothflight.estimation import quaternion as quat
 from smoothflight.estimation.ekf import EkfConfig, EstimationError
 from smoothflight.estimation.initialise import initialise_from
+from smoothflight.sensors.kinematics import increments
 from smoothflight.sensors.models import BarometerSample, GpsSample, ImuSample, MagnetometerSample, SonarSample
 from smoothflight.sensors.params import load_sensor_params
 from smoothflight.sensors.suite import SensorReadings
@@ -28,8 +29,14 @@ STEP = 1e-6
 PRIOR_DIAGONAL = [0.25] * 3 + [0.04] * 3 + [4e-4] * 3 + [4e-6] * 3 + [2.5e-3] * 3
 
 
+def held_sample(tick, gyro_rad_s, accel_m_s2, dt=DT):
+    """An IMU sample whose increments are its rate and specific force held over dt."""
+    gyro, accel = np.asarray(gyro_rad_s, dtype=float), np.asarray(accel_m_s2, dtype=float)
+    return ImuSample(tick, gyro, accel, dt * gyro, dt * accel)
+
+
 def some_state(covariance=None, tick=0):
-    imu = ImuSample(tick, np.array([0.3, -0.5, 0.4]), np.array([1.5, -0.8, -9.5]))
+    imu = held_sample(tick, [0.3, -0.5, 0.4], [1.5, -0.8, -9.5])
     return initialise_from(
         CONFIG, imu, np.array([1.0, -2.0, -7.0]), np.array([3.0, 1.0, -0.5]),
         quat.from_euler(0.2, -0.3, 1.1), np.array([0.01, -0.02, 0.005]), np.array([0.05, 0.1, -0.08]),
@@ -76,14 +83,12 @@ def test_transition_matches_central_differences():
                                      accel_bias_walk_m_s2_per_rts=0.0)
     silent = EkfConfig(dataclasses.replace(PARAMS, imu=silent_imu))
     propagated = ekf.predict(silent, some_state(np.eye(15)), imu, DT).covariance
-    # F keeps the position blocks to dt³; what it drops there is below 1e-7
+    # J_r is kept to second order in Δθ; what it drops is below 1e-7
     np.testing.assert_allclose(propagated, numeric @ numeric.T, atol=1e-7)
-    omega = imu.gyro_rad_s - state.gyro_bias_rad_s
-    accel = imu.accel_m_s2 - state.accel_bias_m_s2
-    half = quat.exp_map(0.5 * DT * omega)
-    rotation_mid = quat.rotation(quat.multiply(state.attitude, half))
-    full = quat.rotation(quat.multiply(half, half))
-    transition = ekf.error_transition(rotation_mid, quat.rotation(half), full, accel, omega, DT)
+    delta_angle = imu.delta_angle_rad - DT * state.gyro_bias_rad_s
+    delta_velocity = imu.delta_velocity_m_s - DT * state.accel_bias_m_s2
+    full = quat.rotation(quat.exp_map(delta_angle))
+    transition = ekf.error_transition(state.rotation, full, delta_velocity, delta_angle, DT)
     np.testing.assert_allclose(transition, numeric, atol=1e-7)
 
 
@@ -91,23 +96,27 @@ def dead_reckoning_error(rate_hz, seconds=10.0):
     helix = climbing_circle(4.0, 0.3, 1.0, 5.0, -0.1)
     dt = 1.0 / rate_hz
     truth = helix.at(0.0)
-    state = initialise_from(CONFIG, ImuSample(0, truth.body_rate_rad_s, truth.specific_force_body_m_s2),
+    state = initialise_from(CONFIG, held_sample(0, truth.body_rate_rad_s, truth.specific_force_body_m_s2, dt),
                             truth.position_ned_m, truth.velocity_ned_m_s, quat.from_euler(*truth.euler_rad),
                             np.zeros(3), np.zeros(3), np.eye(15))
-    for k in range(round(seconds * rate_hz)):
-        truth = helix.at(k * dt)
-        sample = ImuSample(k, truth.body_rate_rad_s, truth.specific_force_body_m_s2)
+    for k in range(1, round(seconds * rate_hz) + 1):
+        previous, truth = truth, helix.at(k * dt)
+        delta_angle, delta_velocity = increments(previous, truth, dt)
+        sample = ImuSample(k, truth.body_rate_rad_s, truth.specific_force_body_m_s2, delta_angle,
+                           delta_velocity)
         state = ekf.predict(CONFIG, state, sample, dt)
-    end = helix.at(seconds)
-    return np.linalg.norm(state.position_ned_m - end.position_ned_m), state, end
+    return np.linalg.norm(state.position_ned_m - truth.position_ned_m), state, truth
 
 
-def test_dead_reckoning_follows_the_closed_form_to_second_order():
+def test_dead_reckoning_on_exact_increments_keeps_attitude_and_velocity_and_the_position_to_second_order():
     coarse, state, end = dead_reckoning_error(50.0)
     fine, _, _ = dead_reckoning_error(100.0)
+    # the increments hold the whole rotation and specific force of each interval: attitude and
+    # velocity stay exact; the position's trapezoidal step errs to second order in dt
+    np.testing.assert_allclose(state.euler_rad, end.euler_rad, atol=1e-9)
+    np.testing.assert_allclose(state.velocity_ned_m_s, end.velocity_ned_m_s, atol=1e-9)
     assert coarse < 5e-3
     assert coarse / fine == pytest.approx(4.0, rel=0.1)
-    np.testing.assert_allclose(state.euler_rad, end.euler_rad, atol=1e-9)
 
 
 def test_barometer_update_is_the_scalar_kalman_formula():
@@ -187,7 +196,7 @@ def test_out_of_range_sonar_changes_nothing():
 
 def test_step_needs_consecutive_ticks():
     state = some_state(tick=4)
-    readings = SensorReadings(tick=6, imu=ImuSample(6, np.zeros(3), np.array([0.0, 0.0, -9.81])))
+    readings = SensorReadings(tick=6, imu=held_sample(6, np.zeros(3), [0.0, 0.0, -9.81]))
     with pytest.raises(EstimationError, match="consecutive"):
         ekf.step(CONFIG, state, readings)
     following = SensorReadings(tick=5, imu=dataclasses.replace(readings.imu, tick=5))

@@ -25,7 +25,9 @@ def resting_readings(accel_m_s2, gyro_rad_s=(0.0, 0.0, 0.0), headings=(0.4,), ti
         heading = headings[k % len(headings)]
         readings.append(SensorReadings(
             tick=k,
-            imu=ImuSample(k, np.array(gyro_rad_s, dtype=float), np.array(accel_m_s2, dtype=float)),
+            imu=ImuSample(k, np.array(gyro_rad_s, dtype=float), np.array(accel_m_s2, dtype=float),
+                          PARAMS.imu.period_s * np.array(gyro_rad_s, dtype=float),
+                          PARAMS.imu.period_s * np.array(accel_m_s2, dtype=float)),
             gps=GpsSample(k, np.array([2.0, 3.0, -0.2]), np.zeros(3)) if k % 10 == 0 else None,
             magnetometer=MagnetometerSample(k, heading),
             barometer=BarometerSample(k, 0.2),
@@ -93,7 +95,7 @@ def test_a_missing_sensor_is_refused(missing):
 
 
 def test_initialise_from_checks_the_covariance_shape():
-    imu = ImuSample(0, np.zeros(3), np.array([0.0, 0.0, -G]))
+    imu = ImuSample(0, np.zeros(3), np.array([0.0, 0.0, -G]), np.zeros(3), np.array([0.0, 0.0, -G * 0.02]))
     with pytest.raises(EstimationError, match="15x15"):
         initialise_from(EkfConfig(PARAMS), imu, np.zeros(3), np.zeros(3), np.array([1.0, 0, 0, 0]),
                         np.zeros(3), np.zeros(3), np.eye(3))

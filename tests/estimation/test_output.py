@@ -21,7 +21,8 @@ EULER = (0.1, -0.2, 2.5)
 
 
 def estimate():
-    imu = ImuSample(3, np.array([0.2, -0.1, 0.05]), np.array([0.0, 0.0, -9.81]))
+    imu = ImuSample(3, np.array([0.2, -0.1, 0.05]), np.array([0.0, 0.0, -9.81]),
+                    np.array([0.004, -0.002, 0.001]), np.array([0.0, 0.0, -0.1962]))
     return initialise_from(
         CONFIG, imu, np.array([5.0, 6.0, -7.0]), np.array([2.0, -1.0, 0.5]), quat.from_euler(*EULER),
         np.array([0.01, 0.02, -0.03]), np.zeros(3), np.eye(15),

@@ -13,9 +13,10 @@ import math
 import numpy as np
 import pytest
 
+from smoothflight.sensors.kinematics import increments
 from smoothflight.sensors.params import load_sensor_params
 from smoothflight.sensors.suite import SensorError, sense, start_suite
-from smoothflight.sensors.trajectories import Helix, at_rest, level_turn
+from smoothflight.sensors.trajectories import Helix, at_rest, climbing_circle, level_turn
 
 PARAMS = load_sensor_params()
 DT = PARAMS.imu.period_s
@@ -64,6 +65,26 @@ def test_imu_white_noise_std_and_zero_mean():
             assert within_std(error[:, axis], std)
             assert abs(error[:, axis].mean()) < 5 * std / math.sqrt(error.shape[0])
     assert abs(np.corrcoef(gyro_error[1:, 0], gyro_error[:-1, 0])[0, 1]) < 5 / math.sqrt(3000)
+
+
+def test_imu_increments_carry_the_samples_bias_and_noise_over_the_interval():
+    """Δθ_m = Δθ + (b_g + n_g) Δt and Δv_m = Δv + (b_a + n_a) Δt from the truths of the two ticks;
+    the first tick, with no earlier truth, holds its rate and specific force over Δt."""
+    helix = climbing_circle(4.0, 2.5, 1.0, 5.0, -0.1)
+    states, readings = record(PARAMS, helix, 40)
+    first = readings[0].imu
+    np.testing.assert_allclose(first.delta_angle_rad, DT * first.gyro_rad_s, rtol=1e-14, atol=0)
+    np.testing.assert_allclose(first.delta_velocity_m_s, DT * first.accel_m_s2, rtol=1e-14, atol=0)
+    for k in (1, 17, 39):
+        imu, state = readings[k].imu, states[k]
+        truth, previous = helix.at(k * DT), helix.at((k - 1) * DT)
+        delta_angle, delta_velocity = increments(previous, truth, DT)
+        np.testing.assert_allclose(imu.delta_angle_rad - delta_angle,
+                                   DT * (imu.gyro_rad_s - truth.body_rate_rad_s), atol=1e-15)
+        np.testing.assert_allclose(imu.delta_velocity_m_s - delta_velocity,
+                                   DT * (imu.accel_m_s2 - truth.specific_force_body_m_s2), atol=1e-14)
+        noise = imu.gyro_rad_s - truth.body_rate_rad_s - state.gyro_bias_rad_s
+        assert np.all(np.abs(noise) < 6 * PARAMS.imu.gyro_noise_std_rad_s) and np.any(noise != 0.0)
 
 
 def test_turn_on_bias_spread_over_seeds():

@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as hs
+from scipy.stats import chi2
 
 from smoothflight.cli.main import main
 from smoothflight.experiments.cache import code_fingerprint, run_fingerprint
@@ -87,17 +88,49 @@ def test_a_short_mission_on_the_estimate_flies_every_state_and_passes_the_flight
     assert flight.log.meta["estimator"] == "ekf"
 
 
-def test_mean_nees_is_taken_airborne_where_the_filter_model_holds():
-    # The skids' reaction stops the vehicle within a plant sub-step at touchdown: an impulse the
-    # IMU-driven filter cannot contain, whose one or two ticks reach NEES in the thousands. The
-    # reported mean is over the airborne flight samples, the rows ``log["contact"] == 0``.
+def test_mean_nees_is_taken_airborne_and_the_touchdown_is_in_the_imu_increments():
+    # The reported mean is over the airborne flight samples, the rows ``log["contact"] == 0``. The
+    # skids stop the vehicle within a plant sub-step at touchdown; the IMU's delta-velocity holds
+    # that stop, so the contact ticks stay inside χ²₁₅'s 99.99 % point as well.
     log = short_flight().log
     samples = flight_samples(log)
     airborne = samples & (log["contact"] == 0)
     assert 0 < airborne.sum() < samples.sum()
     nees = log["nees"]
     assert estimate_metrics(log).nees_mean == float(nees[airborne].mean())
-    assert nees[samples & (log["contact"] == 1)].max() > 100.0 * np.median(nees[airborne])
+    assert nees[samples & (log["contact"] == 1)].max() < chi2.ppf(0.9999, 15)
+
+
+NEES_RUNS = 4
+
+
+@functools.cache
+def complex_nn_nees() -> np.ndarray:
+    """NEES per tick of complex.yaml under nn on the estimate, one row per run seed (NaN where that
+    run is not airborne in its flight samples)."""
+    plan = plan_of("complex", "nn")
+    rows = []
+    for seed in range(NEES_RUNS):
+        log = fly(plan, SimSettings(seed=seed, estimator=EKF)).log
+        airborne = flight_samples(log) & (log["contact"] == 0)
+        rows.append(np.where(airborne, log["nees"], np.nan))
+    length = min(len(row) for row in rows)
+    return np.array([row[:length] for row in rows])
+
+
+def test_complex_under_step_speeds_keeps_the_nees_in_its_band():
+    """The step speeds turn the body at 2–2.7 rad/s; the IMU's exact increments keep the filter
+    consistent there. The average over M runs of NEES has the 95 % band χ²(15 M)/M per epoch
+    (Bar-Shalom et al. 2001, §5.4.2); the errors are correlated in time, so, as the open-loop plant
+    test, ≥ 80 % of the epochs inside and the time average within 25 % of 15."""
+    nees = complex_nn_nees()
+    every = np.isfinite(nees).all(axis=0)
+    assert every.sum() > 1000
+    average = nees[:, every].mean(axis=0)
+    low, high = chi2.ppf([0.025, 0.975], NEES_RUNS * 15) / NEES_RUNS
+    inside = np.mean((average >= low) & (average <= high))
+    assert inside >= 0.8, (inside, low, high)
+    assert abs(average.mean() / 15.0 - 1.0) < 0.25, average.mean()
 
 
 def test_rows_are_nan_until_the_ground_initialisation_and_finite_from_runup_on():

@@ -77,12 +77,14 @@ _GAIN_ROWS = struct.Struct(f"={len(LOOPS) * len(PidGains._fields)}d")
 
 GROUND_MODES = frozenset({0, 1, 2})
 """Off, Ground, Runup: the vehicle sits on the ground with the ground sticks applied."""
+TAKEOFF_MODE = 3
+"""m₀ of Takeoff: on the skids it lifts off (``TAKEOFF_ON_SKIDS``), then it climbs."""
 
-FLY, GROUND_HOLD, MANUAL, FLY_ON_ROTOR_SPEED, SPIN_ON_LON, SPIN_ON_LAT = 0, 1, 2, 3, 4, 5
+FLY, GROUND_HOLD, MANUAL, FLY_ON_ROTOR_SPEED, SPIN_ON_LON, SPIN_ON_LAT, TAKEOFF_ON_SKIDS = 0, 1, 2, 3, 4, 5, 6
 """What the cascade does this tick: fly; hold the ground sticks (the governor flies); pass the
 pilot's sticks (every loop tracks); fly with the collective held where its stuck servo is, the
 climb loop commanding Ω_c; spin and steer the tilt with δ_lon (δ_lat held where its stuck servo
-is) or with δ_lat (δ_lon held)."""
+is) or with δ_lat (δ_lon held); lift off: Takeoff with the skids still on the ground."""
 
 (COL_TRIM, LON_TRIM, LAT_TRIM, PED_TRIM, THR_TRIM, PHI_TRIM, THETA_TRIM, OMEGA_C, PED_PER_COL, H, G,
  YAW_RATE_FF_MAX, OMEGA_PER_CLIMB, OMEGA_PER_CLIMB_ACCEL, CLIMB_ACCEL_FF_MAX, SPIN_RATE, SPIN_ACCEL,
@@ -324,7 +326,8 @@ def cascade(
     on_rotor = hold == FLY_ON_ROTOR_SPEED
     spin_lon, spin_lat = hold == SPIN_ON_LON, hold == SPIN_ON_LAT
     spinning = spin_lon or spin_lat
-    held = hold != FLY and not on_rotor and not spinning
+    skids = hold == TAKEOFF_ON_SKIDS
+    held = hold != FLY and not on_rotor and not spinning and not skids
     a_fwd = -g * (theta - c[THETA_TRIM])
     a_right = g * (phi - c[PHI_TRIM])
     f_an, f_ae = cp * a_fwd - sp * a_right, sp * a_fwd + cp * a_right
@@ -337,11 +340,18 @@ def cascade(
         blend = min(spin_s / c[SPIN_BLEND], 1.0)
     blended = held or blend == 1.0
 
+    # On the skids the horizontal loops track the trim tilt (no acceleration) and the attitude
+    # loops fly about it with no integral: the cyclic is pre-trimmed for the hover's tilt, and at
+    # lift-off every loop goes on from there.
+    if skids:
+        f_an = f_ae = 0.0
+        pids[ROLL, INTEGRAL] = pids[PITCH, INTEGRAL] = 0.0
+
     # Horizontal: position → velocity → acceleration (NED), then attitude in the heading frame.
-    vc_n = _loop(pids, gains, limits, POS_N, h, x_n, x[X], v_n_fsm, 0.0, False, v_n, blended)
-    vc_e = _loop(pids, gains, limits, POS_E, h, x_e, x[Y], v_e_fsm, 0.0, False, v_e, blended)
-    a_n = _loop(pids, gains, limits, VEL_N, h, vc_n, v_n, 0.0, 0.0, False, f_an, blended)
-    a_e = _loop(pids, gains, limits, VEL_E, h, vc_e, v_e, 0.0, 0.0, False, f_ae, blended)
+    vc_n = _loop(pids, gains, limits, POS_N, h, x_n, x[X], v_n_fsm, 0.0, False, v_n, blended or skids)
+    vc_e = _loop(pids, gains, limits, POS_E, h, x_e, x[Y], v_e_fsm, 0.0, False, v_e, blended or skids)
+    a_n = _loop(pids, gains, limits, VEL_N, h, vc_n, v_n, 0.0, 0.0, False, f_an, blended or skids)
+    a_e = _loop(pids, gains, limits, VEL_E, h, vc_e, v_e, 0.0, 0.0, False, f_ae, blended or skids)
     phi_ref = c[PHI_TRIM] + (cp * a_e - sp * a_n) / g
     theta_ref = c[THETA_TRIM] - (cp * a_n + sp * a_e) / g
     lat = _loop(pids, gains, limits, ROLL, h, phi_ref, phi, c[LAT_TRIM], phi_dot, True, hold_lat, held)
@@ -464,10 +474,12 @@ def begin_tick(
     sticks_man: Sticks | None,
     stuck: StuckServo | None,
     reset: bool = False,
+    on_skids: bool = False,
 ) -> Sticks:
     """The tick before the cascade: the gains scheduled for ``m0``, the hold mode chosen (left in
     ``state.hold``); returns the sticks the cascade holds (the pilot's, the ground's, or the
-    ground's with the stuck servo's position).
+    ground's with the stuck servo's position). ``on_skids`` is the skid switch: in Takeoff, until
+    it opens, the cascade lifts off (TAKEOFF_ON_SKIDS).
 
     A stuck collective flies on rotor speed, a stuck δ_lat spins on δ_lon (SPIN_ON_LON), a stuck
     δ_lon on δ_lat; a stuck pedal or throttle changes no loop (the FSM lands).
@@ -495,6 +507,8 @@ def begin_tick(
         hold, held = _STUCK_MODES[stuck.channel], config.ground._replace(**{stuck.channel: stuck.position})
         if hold == FLY_ON_ROTOR_SPEED and state.hold != FLY_ON_ROTOR_SPEED:
             _hand_collective_to_rotor_speed(state, stuck.position)
+    elif m0 == TAKEOFF_MODE and on_skids:
+        hold, held = TAKEOFF_ON_SKIDS, config.ground
     else:
         hold, held = FLY, config.ground
     state.hold = hold

@@ -4,9 +4,9 @@ Nominal state x̂ = (p, v, q, b_g, b_a): NED position and velocity, the body →
 quaternion, gyro and accelerometer biases. The filter's 15 error states are
 δx = (δp, δv, δθ, δb_g, δb_a) with the true attitude q = q̂ ⊗ Exp(δθ): δθ is a small rotation in
 body axes (Solà 2017, "local" error), so the covariance never meets the quaternion's unit-norm
-constraint. The IMU drives the prediction once per IMU tick; GPS, magnetometer, barometer and
-sonar correct it at their own rates. Every function is pure: it takes an ``EstimatorState`` and
-returns a new one.
+constraint. The IMU's delta-angle and delta-velocity drive the prediction once per IMU tick;
+GPS, magnetometer, barometer and sonar correct it at their own rates. Every function is pure: it
+takes an ``EstimatorState`` and returns a new one.
 """
 
 from __future__ import annotations
@@ -79,9 +79,8 @@ class EkfConfig:
 
 @dataclass(frozen=True)
 class EstimatorState:
-    """x̂ and P at IMU tick ``tick``, the IMU sample of that tick (it drives the next prediction
-    and gives the body rates), and the recent estimates (p̂, v̂) as rows ``tick % history_ticks``
-    of ``history``."""
+    """x̂ and P at IMU tick ``tick``, the IMU sample of that tick (its rate gives the body rates),
+    and the recent estimates (p̂, v̂) as rows ``tick % history_ticks`` of ``history``."""
 
     tick: int
     position_ned_m: np.ndarray
@@ -113,68 +112,67 @@ class EstimatorState:
 
 
 def right_jacobian(rotation_vector: np.ndarray) -> np.ndarray:
-    """J_r(φ) ≈ I − ½[φ]× + ⅙[φ]×²: Exp(φ + δφ) ≈ Exp(φ) Exp(J_r(φ) δφ) for the small φ = ω dt."""
+    """J_r(φ) ≈ I − ½[φ]× + ⅙[φ]×²: Exp(φ + δφ) ≈ Exp(φ) Exp(J_r(φ) δφ) for the small φ = Δθ."""
     cross = quat.skew(rotation_vector)
     return IDENTITY_3 - 0.5 * cross + cross @ cross / 6.0
 
 
-def error_transition(rotation_mid: np.ndarray, half_step: np.ndarray, full_step: np.ndarray,
-                     accel: np.ndarray, omega: np.ndarray, dt_s: float) -> np.ndarray:
-    """F = ∂δx⁺/∂δx of the discrete propagation in ``predict`` (first order in δx, to dt² in the
-    blocks), with R_½ = ``rotation_mid``, R_h = R(Exp(ω dt/2)) = ``half_step``, R_Δ = R(Exp(ω dt)):
+def error_transition(rotation: np.ndarray, full_step: np.ndarray, delta_velocity: np.ndarray,
+                     delta_angle: np.ndarray, dt_s: float) -> np.ndarray:
+    """F = ∂δx⁺/∂δx of the discrete propagation in ``predict`` (first order in δx), with
+    R = R(q̂) at the interval's start, R_Δ = R(Exp(Δθ)) = ``full_step`` and the bias-corrected
+    increments Δv, Δθ:
 
-    δp⁺ = δp + δv dt − ½ R_½ [a]× R_hᵀ dt² δθ + ¼ R_½ [a]× dt³ δb_g − ½ R_½ dt² δb_a
-    δv⁺ = δv − R_½ [a]× R_hᵀ dt δθ + ½ R_½ [a]× J_r(ω dt/2) dt² δb_g − R_½ dt δb_a
-    δθ⁺ = R_Δᵀ δθ − J_r(ω dt) dt δb_g,  δb⁺ = δb,
+    δp⁺ = δp + δv dt − ½ dt R [Δv]× δθ − ½ dt² R δb_a
+    δv⁺ = δv − R [Δv]× δθ − dt R δb_a
+    δθ⁺ = R_Δᵀ δθ − J_r(Δθ) dt δb_g,  δb⁺ = δb,
     with the right Jacobian of SO(3) to second order, J_r(φ) = I − ½[φ]× + ⅙[φ]×².
     """
-    accel_cross = rotation_mid @ quat.skew(accel)
-    tilt = -accel_cross @ half_step.T
+    tilt = -rotation @ quat.skew(delta_velocity)
     transition = IDENTITY_15.copy()
     transition[POSITION, VELOCITY] = dt_s * IDENTITY_3
-    transition[POSITION, ATTITUDE] = 0.5 * dt_s**2 * tilt
-    transition[POSITION, GYRO_BIAS] = 0.25 * dt_s**3 * accel_cross
-    transition[POSITION, ACCEL_BIAS] = -0.5 * dt_s**2 * rotation_mid
-    transition[VELOCITY, ATTITUDE] = dt_s * tilt
-    transition[VELOCITY, GYRO_BIAS] = 0.5 * dt_s**2 * accel_cross @ right_jacobian(0.5 * dt_s * omega)
-    transition[VELOCITY, ACCEL_BIAS] = -dt_s * rotation_mid
+    transition[POSITION, ATTITUDE] = 0.5 * dt_s * tilt
+    transition[POSITION, ACCEL_BIAS] = -0.5 * dt_s**2 * rotation
+    transition[VELOCITY, ATTITUDE] = tilt
+    transition[VELOCITY, ACCEL_BIAS] = -dt_s * rotation
     transition[ATTITUDE, ATTITUDE] = full_step.T
-    transition[ATTITUDE, GYRO_BIAS] = -dt_s * right_jacobian(dt_s * omega)
+    transition[ATTITUDE, GYRO_BIAS] = -dt_s * right_jacobian(delta_angle)
     return transition
 
 
 def predict(config: EkfConfig, state: EstimatorState, imu: ImuSample, dt_s: float) -> EstimatorState:
-    """Strapdown propagation over dt with the IMU sample held (zero-order hold), after Solà §5.4:
+    """Strapdown propagation over the IMU interval that ends at ``imu.tick``, from its delta outputs
+    (coning and sculling are the IMU's, so the increments hold whatever rotation happened between):
 
-    ω = ω_m − b̂_g,  a = f_m − b̂_a,  R_½ = R(q̂ ⊗ Exp(ω dt/2)),  a_n = R_½ a + (0, 0, g)
-    p̂ ← p̂ + v̂ dt + ½ a_n dt²,  v̂ ← v̂ + a_n dt,  q̂ ← q̂ ⊗ Exp(ω dt),  b̂ unchanged;
-    P ← F P Fᵀ + Q with F from ``error_transition`` and
-    Q = diag(0, N_a² dt, N_g² dt, K_g² dt, K_a² dt), N the IMU noise densities and K the bias
-    random-walk intensities. The mid-step attitude makes a constant body-axis specific force in a
-    steady turn integrate to second order in dt.
+    Δθ = Δθ_m − b̂_g dt,  Δv = Δv_m − b̂_a dt,  Δv_n = R(q̂) Δv + (0, 0, g) dt,
+    p̂ ← p̂ + (v̂ + ½ Δv_n) dt,  v̂ ← v̂ + Δv_n,  q̂ ← q̂ ⊗ Exp(Δθ),  b̂ unchanged;
+    P ← F P Fᵀ + Q with F from ``error_transition``. Q carries the IMU densities N and the bias
+    random-walk intensities K: the velocity noise N_a² dt also enters the position through the
+    ½ dt of its update (Q_pp = ¼ dt² N_a² dt, Q_pv = ½ dt N_a² dt), Q_θθ = N_g² dt,
+    Q_bg = K_g² dt, Q_ba = K_a² dt.
     """
-    omega = imu.gyro_rad_s - state.gyro_bias_rad_s
-    accel = imu.accel_m_s2 - state.accel_bias_m_s2
-    half = quat.exp_map(0.5 * dt_s * omega)
-    step = quat.multiply(half, half)
-    rotation_mid = quat.rotation(quat.multiply(state.attitude, half))
-    accel_ned = rotation_mid @ accel + config.gravity_m_s2 * GRAVITY_AXIS
+    delta_angle = imu.delta_angle_rad - dt_s * state.gyro_bias_rad_s
+    delta_velocity = imu.delta_velocity_m_s - dt_s * state.accel_bias_m_s2
+    rotation = quat.rotation(state.attitude)
+    step = quat.exp_map(delta_angle)
+    velocity_step = rotation @ delta_velocity + config.gravity_m_s2 * dt_s * GRAVITY_AXIS
     attitude = quat.multiply(state.attitude, step)
     attitude = attitude / math.sqrt(float(attitude @ attitude))
-    half_rotation = quat.rotation(half)
-    transition = error_transition(rotation_mid, half_rotation, half_rotation @ half_rotation, accel, omega,
-                                  dt_s)
+    transition = error_transition(rotation, quat.rotation(step), delta_velocity, delta_angle, dt_s)
     imu_params = config.sensors.imu
-    process = np.zeros(ERROR_STATES)
-    process[VELOCITY] = imu_params.accel_noise_density_m_s2_per_rthz ** 2 * dt_s
-    process[ATTITUDE] = imu_params.gyro_noise_density_rad_s_per_rthz ** 2 * dt_s
-    process[GYRO_BIAS] = imu_params.gyro_bias_walk_rad_s_per_rts ** 2 * dt_s
-    process[ACCEL_BIAS] = imu_params.accel_bias_walk_m_s2_per_rts ** 2 * dt_s
-    covariance = transition @ state.covariance @ transition.T + np.diag(process)
+    velocity_var = imu_params.accel_noise_density_m_s2_per_rthz ** 2 * dt_s
+    process = np.zeros((ERROR_STATES, ERROR_STATES))
+    process[POSITION, POSITION] = 0.25 * dt_s**2 * velocity_var * IDENTITY_3
+    process[POSITION, VELOCITY] = process[VELOCITY, POSITION] = 0.5 * dt_s * velocity_var * IDENTITY_3
+    process[VELOCITY, VELOCITY] = velocity_var * IDENTITY_3
+    process[ATTITUDE, ATTITUDE] = imu_params.gyro_noise_density_rad_s_per_rthz ** 2 * dt_s * IDENTITY_3
+    process[GYRO_BIAS, GYRO_BIAS] = imu_params.gyro_bias_walk_rad_s_per_rts ** 2 * dt_s * IDENTITY_3
+    process[ACCEL_BIAS, ACCEL_BIAS] = imu_params.accel_bias_walk_m_s2_per_rts ** 2 * dt_s * IDENTITY_3
+    covariance = transition @ state.covariance @ transition.T + process
     return EstimatorState(
         tick=state.tick,
-        position_ned_m=state.position_ned_m + dt_s * state.velocity_ned_m_s + 0.5 * dt_s**2 * accel_ned,
-        velocity_ned_m_s=state.velocity_ned_m_s + dt_s * accel_ned,
+        position_ned_m=state.position_ned_m + dt_s * (state.velocity_ned_m_s + 0.5 * velocity_step),
+        velocity_ned_m_s=state.velocity_ned_m_s + velocity_step,
         attitude=attitude,
         gyro_bias_rad_s=state.gyro_bias_rad_s,
         accel_bias_m_s2=state.accel_bias_m_s2,
@@ -311,14 +309,15 @@ def remember(config: EkfConfig, state: EstimatorState) -> EstimatorState:
 
 
 def step(config: EkfConfig, state: EstimatorState, readings: SensorReadings) -> EstimatorState:
-    """One IMU tick k: predict from k−1 with the IMU sample of k−1, fuse every aiding sensor that
-    reported at k, keep the IMU sample of k. The result is the posterior x̂(t_k)."""
+    """One IMU tick k: predict from k−1 to k with the IMU's increments over that interval, fuse
+    every aiding sensor that reported at k, keep the IMU sample of k (its rate gives ω̂). The
+    result is the posterior x̂(t_k)."""
     if readings.tick != state.tick + 1:
         raise EstimationError(
             f"readings of tick {readings.tick} follow an estimate of tick {state.tick}: "
             "ticks must be consecutive"
         )
-    predicted = predict(config, state, state.last_imu, config.sensors.imu.period_s)
+    predicted = predict(config, state, readings.imu, config.sensors.imu.period_s)
     predicted = remember(config, replace(predicted, tick=readings.tick, last_imu=readings.imu))
     if readings.gps is not None:
         predicted = update_gps(config, predicted, readings.gps)

@@ -11,6 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+SMALL_SINE = 1e-12
+"""Below this |sin θ| the rotation vector is its first-order value s (exact to rounding)."""
+
 
 @dataclass(frozen=True)
 class TrueKinematics:
@@ -21,10 +24,37 @@ class TrueKinematics:
     euler_rad: np.ndarray
     body_rate_rad_s: np.ndarray
     specific_force_body_m_s2: np.ndarray
+    gravity_m_s2: float
 
     @property
     def rotation(self) -> np.ndarray:
         return rotation_from_euler(*self.euler_rad)
+
+
+def rotation_vector(rotation: np.ndarray) -> np.ndarray:
+    """The rotation vector θ (|θ| < π) with R = Exp([θ]×): angle atan2(|s|, (tr R − 1)/2) about
+    s = ½ (R₂₁ − R₁₂, R₀₂ − R₂₀, R₁₀ − R₀₁), whose norm is sin |θ|."""
+    s = 0.5 * np.array(
+        [rotation[2, 1] - rotation[1, 2], rotation[0, 2] - rotation[2, 0], rotation[1, 0] - rotation[0, 1]]
+    )
+    sine = math.sqrt(float(s @ s))
+    angle = math.atan2(sine, 0.5 * (rotation[0, 0] + rotation[1, 1] + rotation[2, 2] - 1.0))
+    return s if sine < SMALL_SINE else angle / sine * s
+
+
+def increments(previous: TrueKinematics, current: TrueKinematics,
+               dt_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """What a coning- and sculling-compensated IMU integrates over (t − dt, t], exactly:
+
+    Δθ = Log(R₀ᵀ R₁), the body's rotation over the interval in the body axes at its start, and
+    Δv = R₀ᵀ (v₁ − v₀ − g e_z dt) = ∫ R₀ᵀ R(t) f(t) dt, the specific force integrated in those axes.
+    Both need only the two ends, so they hold whatever happened between (turns, ground contact).
+    """
+    start = previous.rotation
+    delta_angle = rotation_vector(start.T @ current.rotation)
+    gravity_step = np.array([0.0, 0.0, current.gravity_m_s2 * dt_s])
+    delta_velocity = start.T @ (current.velocity_ned_m_s - previous.velocity_ned_m_s - gravity_step)
+    return delta_angle, delta_velocity
 
 
 def rotation_from_euler(phi: float, theta: float, psi: float) -> np.ndarray:

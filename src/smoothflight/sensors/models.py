@@ -23,11 +23,15 @@ from smoothflight.sensors.params import (
 
 @dataclass(frozen=True)
 class ImuSample:
-    """Body rate ω_m = ω + b_g + n_g (rad/s) and specific force f_m = f + b_a + n_a (m/s²)."""
+    """Body rate ω_m = ω + b_g + n_g (rad/s) and specific force f_m = f + b_a + n_a (m/s²) at the
+    tick, and the increments over the IMU period ending there, as an IMU's delta outputs:
+    Δθ_m = Δθ + (b_g + n_g) Δt (rad) and Δv_m = Δv + (b_a + n_a) Δt (m/s), with the same noise."""
 
     tick: int
     gyro_rad_s: np.ndarray
     accel_m_s2: np.ndarray
+    delta_angle_rad: np.ndarray
+    delta_velocity_m_s: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -65,13 +69,16 @@ def wrap_angle(angle_rad: float) -> float:
     return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi
 
 
-def measure_imu(params: ImuParams, truth: TrueKinematics, gyro_bias_rad_s: np.ndarray,
-                accel_bias_m_s2: np.ndarray, gyro_draw: np.ndarray, accel_draw: np.ndarray,
-                tick: int) -> ImuSample:
-    """Strapdown IMU at the c.g.: true body rate and specific force plus bias plus white noise."""
-    gyro = truth.body_rate_rad_s + gyro_bias_rad_s + params.gyro_noise_std_rad_s * gyro_draw
-    accel = truth.specific_force_body_m_s2 + accel_bias_m_s2 + params.accel_noise_std_m_s2 * accel_draw
-    return ImuSample(tick, gyro, accel)
+def measure_imu(params: ImuParams, truth: TrueKinematics, delta_angle_rad: np.ndarray,
+                delta_velocity_m_s: np.ndarray, gyro_bias_rad_s: np.ndarray, accel_bias_m_s2: np.ndarray,
+                gyro_draw: np.ndarray, accel_draw: np.ndarray, tick: int) -> ImuSample:
+    """Strapdown IMU at the c.g.: true body rate and specific force plus bias plus white noise, and
+    the true increments (``sensors.kinematics.increments``) plus that bias and noise over Δt."""
+    gyro_error = gyro_bias_rad_s + params.gyro_noise_std_rad_s * gyro_draw
+    accel_error = accel_bias_m_s2 + params.accel_noise_std_m_s2 * accel_draw
+    dt = params.period_s
+    return ImuSample(tick, truth.body_rate_rad_s + gyro_error, truth.specific_force_body_m_s2 + accel_error,
+                     delta_angle_rad + dt * gyro_error, delta_velocity_m_s + dt * accel_error)
 
 
 def measure_gps(params: GpsParams, truth: TrueKinematics, draw: np.ndarray, tick: int) -> GpsSample:

@@ -38,4 +38,5 @@ def kinematics_from_plant(state: np.ndarray, state_derivative: np.ndarray,
         euler_rad=euler,
         body_rate_rad_s=body_rate,
         specific_force_body_m_s2=specific_force,
+        gravity_m_s2=gravity_m_s2,
     )

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from smoothflight.errors import SmoothflightError
-from smoothflight.sensors.kinematics import TrueKinematics
+from smoothflight.sensors.kinematics import TrueKinematics, increments
 from smoothflight.sensors.models import (
     BarometerSample,
     GpsSample,
@@ -65,13 +65,16 @@ class SensorReadings:
 
 @dataclass(frozen=True)
 class SensorSuiteState:
-    """The suite between ticks: the next tick, the true biases now, GPS fixes still in flight."""
+    """The suite between ticks: the next tick, the true biases now, GPS fixes still in flight, and
+    the truth of the last tick (the start of the IMU's next integration interval; None before the
+    first tick)."""
 
     seed: int
     tick: int
     gyro_bias_rad_s: np.ndarray
     accel_bias_m_s2: np.ndarray
     gps_pending: tuple[GpsSample, ...] = ()
+    previous: TrueKinematics | None = None
 
 
 def standard_normals(seed: int, stream: int, counter: int, count: int) -> np.ndarray:
@@ -98,13 +101,20 @@ def sense(params: SensorParams, state: SensorSuiteState, truth: TrueKinematics,
           ground_z_m: float = 0.0) -> tuple[SensorSuiteState, SensorReadings]:
     """Sample every sensor due at ``state.tick`` from ``truth`` (the truth at t = tick / f_imu).
 
-    Biases then take one random-walk step, b ← b + K √Δt n, for the next tick. ``ground_z_m`` is the
-    NED z of the flat ground under the sonar.
+    The IMU's increments run from the previous tick's truth to this one; at the first tick, with
+    no earlier truth, they are the instantaneous rate and specific force held over Δt. Biases then
+    take one random-walk step, b ← b + K √Δt n, for the next tick. ``ground_z_m`` is the NED z of
+    the flat ground under the sonar.
     """
     k = state.tick
     draws = standard_normals(state.seed, TICK_STREAM, k, DRAWS_PER_TICK)
-    imu = measure_imu(params.imu, truth, state.gyro_bias_rad_s, state.accel_bias_m_s2,
-                      draws[GYRO_NOISE], draws[ACCEL_NOISE], k)
+    dt = params.imu.period_s
+    if state.previous is None:
+        delta_angle, delta_velocity = dt * truth.body_rate_rad_s, dt * truth.specific_force_body_m_s2
+    else:
+        delta_angle, delta_velocity = increments(state.previous, truth, dt)
+    imu = measure_imu(params.imu, truth, delta_angle, delta_velocity, state.gyro_bias_rad_s,
+                      state.accel_bias_m_s2, draws[GYRO_NOISE], draws[ACCEL_NOISE], k)
 
     def due(rate_hz: float) -> bool:
         return k % params.decimation(rate_hz) == 0
@@ -126,7 +136,7 @@ def sense(params: SensorParams, state: SensorSuiteState, truth: TrueKinematics,
         sonar=measure_sonar(params.sonar, truth, ground_z_m, draws[SONAR_NOISE], k)
         if due(params.sonar.rate_hz) else None,
     )
-    root_dt = math.sqrt(params.imu.period_s)
+    root_dt = math.sqrt(dt)
     next_state = SensorSuiteState(
         seed=state.seed,
         tick=k + 1,
@@ -135,5 +145,6 @@ def sense(params: SensorParams, state: SensorSuiteState, truth: TrueKinematics,
         accel_bias_m_s2=state.accel_bias_m_s2 + params.imu.accel_bias_walk_m_s2_per_rts * root_dt
         * draws[ACCEL_WALK],
         gps_pending=pending,
+        previous=truth,
     )
     return next_state, readings

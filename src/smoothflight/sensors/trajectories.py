@@ -50,7 +50,7 @@ class Helix:
         )
         rotation = rotation_from_euler(*euler)
         specific_force = rotation.T @ (acceleration - np.array([0.0, 0.0, self.gravity_m_s2]))
-        return TrueKinematics(position, velocity, euler, body_rate, specific_force)
+        return TrueKinematics(position, velocity, euler, body_rate, specific_force, self.gravity_m_s2)
 
 
 def at_rest(position_ned_m: tuple[float, float, float] = (0.0, 0.0, 0.0), heading_rad: float = 0.0,

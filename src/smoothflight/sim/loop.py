@@ -391,7 +391,8 @@ def fly(
             sticks_man = ap.applied()  # the pilot takes over holding the sticks where they were
         if pacing_samples is not None:
             c0 = time.thread_time_ns()
-        held = begin_tick(config, ap, psi_fsm, vz_fsm, m0, m_a, sticks_man, health_state.stuck, reset)
+        held = begin_tick(config, ap, psi_fsm, vz_fsm, m0, m_a, sticks_man, health_state.stuck, reset,
+                          contact == 1)
         seen = x if xc is xs else np.asarray(xc, dtype=np.float64)
         plant_params = p if k < k_lost else p_lost
         commanded = delivered = None
