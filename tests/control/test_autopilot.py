@@ -150,6 +150,30 @@ def test_ground_modes_hold_the_ground_sticks_and_takeoff_starts_from_them(config
     assert first[:4] == pytest.approx(tuple(config.ground)[:4], abs=1e-9)
 
 
+def test_on_the_skids_in_takeoff_the_cyclic_stands_pre_trimmed_for_the_hover_tilt(config):
+    """Level on the skids the attitude loops fly about the hover trim's φ_trim, θ_trim (the
+    horizontal loops hold no acceleration): δ_lat = δ_lat,trim + Kp_roll (φ_trim − 0) once the
+    ground sticks' tracking term has faded, so the disc leans towards the trim tilt before the
+    fuselage can. Without the skid switch the loops start from the ground attitude instead."""
+    state = vehicle(config, z=-0.2)
+    state[PHI] = state[THETA] = 0.0
+    x_fsm = (0.0, 0.0, -0.2)
+    on_skids = AutopilotState(config, GROUND)
+    step(config, on_skids, state, x_fsm=x_fsm, m0=GROUND)
+    for _ in range(500):  # 10 s: the tracking term fades with Tt = 1 s
+        out = step(config, on_skids, state, x_fsm=x_fsm, m0=TAKEOFF, on_skids=True)
+    assert on_skids.phi_ref == pytest.approx(config.trim.phi_rad, abs=1e-12)
+    assert on_skids.theta_ref == pytest.approx(config.trim.theta_rad, abs=1e-12)
+    kp_roll = on_skids.gains[LOOPS.index("roll"), 0]
+    expected = config.trim.sticks.lat + kp_roll * config.trim.phi_rad
+    assert out.lat == pytest.approx(expected, abs=1e-3)
+    free = AutopilotState(config, GROUND)
+    step(config, free, state, x_fsm=x_fsm, m0=GROUND)
+    first = step(config, free, state, x_fsm=x_fsm, m0=TAKEOFF)
+    assert free.phi_ref == pytest.approx(0.0, abs=1e-9)
+    assert first.lat == pytest.approx(config.ground.lat, abs=1e-9)
+
+
 # --- the collective stuck: the climb loop on rotor speed (FLY_ON_ROTOR_SPEED) ----------------------
 
 

@@ -9,11 +9,15 @@ import pytest
 
 from smoothflight.control.gains import load_config
 from smoothflight.control.manual import Sticks, hold
+from smoothflight.formats import load_mission
 from smoothflight.fsm import FsmConfig, Mode
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
+from smoothflight.plant.trim import trim
+from smoothflight.sim.configurations import configuration
 from smoothflight.sim.loop import EndReason, Envelope, SimError, SimSettings, fly, time_limit_s
 from smoothflight.sim.metrics import flight_metrics
+from smoothflight.trajectory.build import build_plan
 from tests.sim.flights import flight_of, plan_of
 
 STEP_LIMIT = 0.01
@@ -48,6 +52,49 @@ def test_the_ground_reference_is_the_cg_rest_height_so_takeoff_never_pulls_down(
     # End holds the touchdown point: the c.g. on the ground, the reference at alt 0.
     assert log["z"][-1] == rest_z
     assert log["z_fsm"][-1] == pytest.approx(0.0, abs=1e-12)
+
+
+L_ROUTE = """\
+name: l-route
+waypoints:
+  - {x: 0, y: 0, alt: 0, v: 0}
+  - {x: 0, y: 0, alt: 5, v: 0, hover: 2}
+  - {x: 20, y: 0, alt: 5, v: 2}
+  - {x: 20, y: 20, alt: 5, v: 0, hover: 2}
+  - {x: 20, y: 20, alt: 0, v: 0}
+"""
+"""A 5 m takeoff, two legs at right angles and a landing."""
+
+
+def liftoff(log):
+    """(largest horizontal distance from the pad, largest and smallest roll) from the last tick on
+    the skids until the skids are 1 m above the pad."""
+    contact = log["contact"]
+    lift = int(np.flatnonzero((contact[:-1] == 1) & (contact[1:] == 0))[0])
+    up = lift + int(np.flatnonzero(log["z"][lift:] <= log["z"][lift] - 1.0)[0])
+    span = slice(lift, up + 1)
+    drift = np.hypot(log["x"][span] - log["x"][lift], log["y"][span] - log["y"][lift]).max()
+    return float(drift), float(log["phi"][span].max()), float(log["phi"][span].min())
+
+
+@pytest.mark.parametrize(("mission", "config"), [("hover", "sr"), ("l-route", "nn")])
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_liftoff_from_a_level_pad_holds_the_pad_and_rolls_no_further_than_the_trim(tmp_path, mission, config,
+                                                                                    seed):
+    """The skids hold the fuselage level while the rotor must lean the thrust by the hover trim's
+    roll φ_trim against the tail rotor. With the cyclic pre-trimmed on the skids the vehicle leaves
+    the pad within 0.3 m and rolls onto φ_trim without passing it by more than 3°."""
+    if mission == "hover":
+        log = flight_of("hover", config, seed).log
+    else:
+        path = tmp_path / "l-route.yaml"
+        path.write_text(L_ROUTE)
+        log = fly(build_plan(load_mission(path), configuration(config).options()), SimSettings(seed=seed)).log
+    phi_trim = trim(0.0).phi_rad
+    drift, phi_max, phi_min = liftoff(log)
+    assert drift < 0.3
+    assert phi_max < phi_trim + math.radians(3.0)
+    assert phi_min > -math.radians(1.0)
 
 
 def test_hover_in_the_papers_wind_is_held_within_a_tenth_of_a_metre():

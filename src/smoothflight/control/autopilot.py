@@ -340,12 +340,13 @@ def cascade(
         blend = min(spin_s / c[SPIN_BLEND], 1.0)
     blended = held or blend == 1.0
 
-    # On the skids the horizontal loops track the trim tilt (no acceleration) and the attitude
-    # loops fly about it with no integral: the cyclic is pre-trimmed for the hover's tilt, and at
-    # lift-off every loop goes on from there.
+    # On the skids the horizontal loops track the trim tilt (no acceleration: their integrators
+    # hold nothing), so the attitude references are the hover trim's and the attitude loops fly
+    # about them with the fuselage held level: from the first Takeoff tick the cyclic stands
+    # pre-trimmed for the hover's tilt (the skids hold the airframe, so that moves nothing), and
+    # at lift-off every loop goes on from there.
     if skids:
         f_an = f_ae = 0.0
-        pids[ROLL, INTEGRAL] = pids[PITCH, INTEGRAL] = 0.0
 
     # Horizontal: position → velocity → acceleration (NED), then attitude in the heading frame.
     vc_n = _loop(pids, gains, limits, POS_N, h, x_n, x[X], v_n_fsm, 0.0, False, v_n, blended or skids)
@@ -440,20 +441,21 @@ def autopilot_step(
     m_a: int = 1,
     sticks_man: Sticks | None = None,
     stuck: StuckServo | None = None,
+    on_skids: bool = False,
 ) -> Sticks:
     """One tick (Ts = h_s): the inputs δ for the FSM output and the state ``x``.
 
     With m_a = 0 the pilot's ``sticks_man`` pass through and every loop tracks them. With
     ``stuck`` (a servo found stuck) the vehicle flies on rotor speed (the collective) or spins and
-    steers with the other cyclic axis (a cyclic). The
-    attitude references computed are left in ``state.phi_ref``, ``state.theta_ref``,
+    steers with the other cyclic axis (a cyclic). ``on_skids`` is the skid switch (``begin_tick``).
+    The attitude references computed are left in ``state.phi_ref``, ``state.theta_ref``,
     ``state.psi_ref``, the body velocity rotated to NED in ``state.v_n``, ``state.v_e``,
     ``state.v_d`` (the vehicle's report to the FSM uses the same rotation), Ω_c in ``state.omega_c``.
 
     The tick is :func:`begin_tick`, :func:`cascade` and :func:`end_tick`; the closed loop calls
     the three itself, so that the compiled cascade hands its output to the plant without Python.
     """
-    held = begin_tick(config, state, psi_fsm, v_fsm[2], m0, m_a, sticks_man, stuck)
+    held = begin_tick(config, state, psi_fsm, v_fsm[2], m0, m_a, sticks_man, stuck, on_skids=on_skids)
     if not isinstance(x, np.ndarray):
         x = np.asarray(x, dtype=np.float64)
     cascade(
