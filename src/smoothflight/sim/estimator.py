@@ -5,9 +5,10 @@ One call of :meth:`LoopEstimator.see` per control tick k (the packaged IMU runs 
 IMU tick is one control tick):
 
 1. ẋ at t_k from ``plant.dynamics.evaluate`` with the inputs and wind held over the tick that
-   ended at t_k (the motion actually followed up to the sample); while the plant holds the
-   vehicle on its skids (c.g. at its rest height and the rotor not lifting, the rule of
-   ``plant.integrate``) (u̇, v̇, ẇ) = 0: the ground carries the weight;
+   ended at t_k (the motion actually followed up to the sample), for the IMU's instantaneous
+   specific force; while the plant holds the vehicle on its skids (c.g. at its rest height and
+   the rotor not lifting, the rule of ``plant.integrate``) (u̇, v̇, ẇ) = 0: the ground carries the
+   weight. The IMU's increments, which drive the filter, come from the truth at t_(k−1) and t_k;
 2. ``kinematics_from_plant`` → ``sense`` → ``step`` → ``estimate_as_plant_state``;
 3. the sonar's height for the FSM (§6.5, "guidance by an independent sensor"): the latest
    in-range reading, held until the next sonar sample, at the skids (c.g. height − the rest
