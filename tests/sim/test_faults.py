@@ -328,8 +328,17 @@ def test_a_cyclic_stuck_in_the_final_landing_is_found_and_flown_around():
     assert np.median(np.abs(flight.log["r"][after])) == pytest.approx(config.spin.spin_rate_radps, rel=0.05)
 
 
+LONG_HOP = {
+    **HOP, "waypoints": [HOP["waypoints"][0], {**HOP["waypoints"][1], "hover": 12}, HOP["waypoints"][2]]
+}
+"""The hop with a 12 s hover: a collective stuck where it is is found only once the climb loop's
+command has left it by the monitor's 0.03 for 0.5 s (9.5 s after the fault at seed 0), and the
+safe landing this test follows starts from that Hover."""
+
+
 def test_a_stuck_collective_lands_softly_on_rotor_speed():
-    flight = hop_flight(Faults(stuck=(StuckActuator("col", HOVER_START_S),)))
+    plan = build_plan(mission_from_mapping(LONG_HOP, "long-hop.yaml"))
+    flight = fly(plan, SimSettings(seed=0, faults=Faults(stuck=(StuckActuator("col", HOVER_START_S),))))
     log = flight.log
     k = round(HOVER_START_S / TS)
     assert np.all(log["d_col"][k:] == log["d_col"][k])
