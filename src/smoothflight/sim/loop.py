@@ -504,10 +504,11 @@ class Simulation:
         timing = self.control_us
         if timing is not None:
             c0 = time.thread_time_ns()
-        held = begin_tick(
-            config, ap, psi_fsm, vz_fsm, m0, m_a, self._sticks_man, health_state.stuck, self._reset
-        )
         contact = self._contact
+        held = begin_tick(
+            config, ap, psi_fsm, vz_fsm, m0, m_a, self._sticks_man, health_state.stuck, self._reset,
+            contact == 1,
+        )
         _REFERENCE.pack_into(
             reference_buffer, 0, *out, ap.psi_fsm, ap.v_d_fsm, *held, k, m_a, contact, ap.hold
         )
