@@ -231,7 +231,8 @@ def test_a_simulation_finished_before_its_end_is_interrupted_with_the_ticks_flow
         simulation.step()
     flight = simulation.finish()
     assert flight.end is EndReason.INTERRUPTED and not flight.completed
-    assert flight.detail == "interrupted at t = 8.00 s" and flight.log.meta["end_reason"] == "interrupted"
+    assert flight.detail == "interrupted at t = 7.98 s" and flight.log.meta["end_reason"] == "interrupted"
+    assert flight.duration_s == pytest.approx(7.98, abs=1e-12)
     assert len(flight.log) == 400
     assert flight.log.data.tobytes() == whole.log.data[:400].tobytes()
 

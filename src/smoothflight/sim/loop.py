@@ -581,7 +581,8 @@ class Simulation:
         """The :class:`Flight` of the ticks flown, with ``pacing``'s figures when it was paced; a run
         stopped before its end ends ``INTERRUPTED``."""
         if self._end is None:
-            self._stop(EndReason.INTERRUPTED, f"interrupted at t = {self.time_s:.2f} s", self.k)
+            last = max(self.k - 1, 0) * self.ts  # the last tick flown, the log's last row
+            self._stop(EndReason.INTERRUPTED, f"interrupted at t = {last:.2f} s", self.k)
         end, detail, n, ts = self._end, self.detail, self._n, self.ts
         settings, fsm = self._settings, self._fsm
         table = self._table[:n]
