@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from smoothflight.cli.flying import fly_to_end, status_line
+from smoothflight.compile_cache import COMPILE_S, COMPILING
 from smoothflight.sim.log import read_log
 from smoothflight.sim.loop import EndReason, SimSettings, Simulation, fly
 from smoothflight.sim.metrics import flight_metrics
@@ -83,7 +84,7 @@ def test_ctrl_c_in_fly_writes_the_summary_and_log_of_what_was_flown_and_exits_13
                "fly", HOVER, "--realtime", "--log", str(log)]
     process = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     first = process.stderr.readline()
-    while first.startswith("smoothflight: compiling"):
+    while first == COMPILING.format(COMPILE_S) + "\n":  # a cold cache's notice comes first
         first = process.stderr.readline()
     assert first.startswith("t    1.00 s")
     process.send_signal(signal.SIGINT)

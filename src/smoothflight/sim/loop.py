@@ -29,6 +29,9 @@ sits below the ground, and no integrator winds up against it.
 
 The run ends when End is reached and its reference has stopped (``EndReason.END``), or earlier:
 a non-finite state, the vehicle outside the :class:`Envelope`, or the time limit.
+
+One tick is :meth:`Simulation.step`, so a caller can pace the ticks or stop between them;
+:func:`fly` is the simulation's set-up, its ticks to the end, and :meth:`Simulation.finish`.
 """
 
 from __future__ import annotations
