@@ -71,6 +71,7 @@ from smoothflight.sim.tick import (
     N_STICKS,
     NOT_FINITE,
     OUTSIDE_ENVELOPE,
+    REF_HELD,
     REF_X,
     REF_Y,
     REF_Z,
@@ -103,8 +104,9 @@ _X, _Y, _Z, _PSI, _OMEGA = st.X, st.Y, st.Z, st.PSI, st.OMEGA
 """The state indices the tick reads for the vehicle's report, as module constants."""
 _new = tuple.__new__
 """Builds a named tuple from a tuple without its keyword-parsing ``__new__`` (twice as fast)."""
-_REFERENCE = struct.Struct(f"={REFERENCE_SIZE}d")
-"""The tick's ``reference`` array (sim/tick.py), written in one call."""
+_REFERENCE, _HELD = struct.Struct(f"={REF_HELD}d"), struct.Struct(f"={N_STICKS}d")
+"""The tick's ``reference`` array (sim/tick.py): its per-tick entries, and the sticks held."""
+_HELD_OFFSET = REF_HELD * 8
 _STICKS = struct.Struct(f"={N_STICKS}d")
 """The servos' positions written into the control vector."""
 
@@ -357,12 +359,41 @@ class Simulation:
     """
 
     __slots__ = (
-        "_ap", "_arrays", "_config", "_contact", "_controls", "_controls_buffer",
-        "_end", "_estimator", "_flags", "_fsm", "_fused", "_health", "_health_state", "_k_lost", "_limit",
-        "_m_a_at", "_n", "_offset", "_omega_nom", "_out", "_p", "_p_lost", "_pilot", "_plan", "_reference",
-        "_reference_buffer", "_reset", "_rows", "_run", "_safe_landing", "_safe_landing_t",
-        "_sensor_errors", "_servo_state", "_servos", "_settings", "_sticks_man", "_table", "_wind",
-        "control_us", "detail", "k", "ts", "x",
+        "_ap",
+        "_arrays",
+        "_config",
+        "_contact",
+        "_controls",
+        "_controls_buffer",
+        "_end",
+        "_estimator",
+        "_flags",
+        "_fsm",
+        "_health_state",
+        "_held",
+        "_limit",
+        "_n",
+        "_offset",
+        "_out",
+        "_pilot",
+        "_plan",
+        "_reference",
+        "_reference_buffer",
+        "_reset",
+        "_run",
+        "_safe_landing",
+        "_safe_landing_t",
+        "_servo_state",
+        "_servos",
+        "_settings",
+        "_sticks_man",
+        "_table",
+        "_wind",
+        "control_us",
+        "detail",
+        "k",
+        "ts",
+        "x",
     )
 
     def __init__(
@@ -392,17 +423,16 @@ class Simulation:
             wind = wind + gusts
         self._wind = np.ascontiguousarray(wind, dtype=np.float64)  # the compiled tick's argument types
         self._servos, self._servo_state = flt.actuators(faults, ts), flt.ActuatorState()
-        self._sensor_errors = flt.sensing(faults, rows, settings.seed, ts)
-        self._p, self._p_lost = p, flt.plant_params(faults, p)
-        self._k_lost = flt.tick_of(faults.power_loss.start_s, ts) if faults.power_loss is not None else rows
-        self._health, self._health_state = settings.health, HealthState(settings.health, ts)
+        sensor_errors = flt.sensing(faults, rows, settings.seed, ts)
+        p_lost = flt.plant_params(faults, p)
+        k_lost = flt.tick_of(faults.power_loss.start_s, ts) if faults.power_loss is not None else rows
+        self._health_state = HealthState(settings.health, ts)
         self._safe_landing, self._safe_landing_t = "", math.nan
         self._table = empty_table(rows)
-        self._m_a_at = manual_switch(settings, rows, ts).tolist()
+        m_a_at = manual_switch(settings, rows, ts).tolist()
         self._pilot = settings.pilot
         self._settings, self._plan, self._config = settings, plan, config
-        self._limit, self._rows, self.ts, self._offset = limit, rows, ts, offset
-        self._omega_nom = float(p[prm.OMEGA_NOM])
+        self._limit, self.ts, self._offset = limit, ts, offset
 
         self._fsm = initial_state(plan, settings.fsm)
         out = self._out = self._fsm.outputs
@@ -422,17 +452,21 @@ class Simulation:
         )
         self._run[[RUN_SUBSTEPS, RUN_COPY_STICKS]] = (settings.substeps, self._servos is None)
         ap = self._ap
-        # What every tick passes, in one attribute: the arrays are updated in place, never replaced.
+        self._held = None
+        fused = self._servos is None and not timed
+        # What every tick reads and never replaces, in one attribute (one load, not twenty); the
+        # arrays are updated in place.
         self._arrays = (
             ap.pids, ap.gains, ap.limits, ap.constants, ap.out, self._table, self._reference,
             self._reference_buffer, self._run, self._controls, self._wind, config, self._health_state,
+            self._estimator, sensor_errors, m_a_at, p, p_lost, k_lost, fused, offset,
+            float(p[prm.OMEGA_NOM]), settings.health, rows, self.x, ap, ts,
         )
         self._contact = 1
         self._sticks_man: Sticks | None = None
         self._end: EndReason | None = None
         self.detail = ""
         self.control_us: list[float] | None = [] if timed else None
-        self._fused = self._servos is None and not timed
         self._flags = 0
         self._reset = False
         self._n = 0
@@ -479,24 +513,24 @@ class Simulation:
         """Fly tick k (module docstring, steps 1–4); False once the run has ended."""
         if self._end is not None:
             return False
-        k, ts, x, out, ap, flags = self.k, self.ts, self.x, self._out, self._ap, self._flags
+        (pids, gains, limits, constants, ap_out, table, reference, reference_buffer, run, controls, wind,
+         config, health_state, estimator, sensor_errors, m_a_at, p, p_lost, k_lost, fused, offset, omega_nom,
+         health, rows, x, ap, ts) = self._arrays
+        k, out, flags = self.k, self._out, self._flags
         xs = x.tolist()
         if flags & NOT_FINITE:
             bad = [st.STATE_NAMES[j] for j, value in enumerate(xs) if not math.isfinite(value)]
             self._stop(EndReason.NOT_FINITE, f"state not finite at t = {k * ts:.2f} s ({', '.join(bad)})", k)
             return False
-        (pids, gains, limits, constants, ap_out, table, reference, reference_buffer, run, controls, wind,
-         config, health_state) = self._arrays
         _, _, _, _, _, vz_fsm, psi_fsm, m0 = out
         # Estimator hook (sim/estimator.py): the FSM and the autopilot see xc, the plant, the safety
         # monitor and the log keep the true xs. Without an estimator xc is xs.
         xc, height_agl = xs, math.nan
-        estimator = self._estimator
         if estimator is not None:
             xc, height_agl = estimator.see(k, x, xs, controls, wind[k - 1 if k else 0], m0)
-        if self._sensor_errors is not None:
-            xc = flt.sense(self._sensor_errors, xc, k)  # fault point: sensor noise and bias
-        m_a = self._m_a_at[k]
+        if sensor_errors is not None:
+            xc = flt.sense(sensor_errors, xc, k)  # fault point: sensor noise and bias
+        m_a = m_a_at[k]
         if m_a == 1:
             self._sticks_man = None
         elif self._pilot is not None:
@@ -510,15 +544,16 @@ class Simulation:
             config, ap, psi_fsm, vz_fsm, m0, m_a, self._sticks_man, health_state.stuck, self._reset
         )
         contact = self._contact
-        _REFERENCE.pack_into(
-            reference_buffer, 0, *out, ap.psi_fsm, ap.v_d_fsm, *held, k, m_a, contact, ap.hold
-        )
+        _REFERENCE.pack_into(reference_buffer, 0, *out, ap.psi_fsm, ap.v_d_fsm, k, m_a, contact, ap.hold)
+        if held is not self._held:  # the same Sticks while the hold mode and its sticks stay
+            _HELD.pack_into(reference_buffer, _HELD_OFFSET, *held)
+            self._held = held
         seen = x if xc is xs else np.asarray(xc, dtype=np.float64)
-        plant_params = self._p if k < self._k_lost else self._p_lost
+        plant_params = p if k < k_lost else p_lost
         commanded = delivered = None
         # The cascade, row k, the envelope check and the plant's tick (sim/tick.py): x(t_k+1) is
         # not read before the next tick, the rest of this one works on xs and xc.
-        if self._fused:
+        if fused:
             flags = _control_and_advance(
                 pids, gains, limits, constants, seen, table, reference, run, ap_out, x, controls, wind,
                 plant_params,
@@ -543,17 +578,16 @@ class Simulation:
             reason, text = _envelope_breach(np.array(xs), reference, run, self._settings.envelope)
             self._stop(reason, f"{text} at t = {k * ts:.2f} s", k + 1)
             return False
-        offset = self._offset
         safe_landing = self._safe_landing
         if not safe_landing:
             safe_landing = self._safe_landing = health_step(
-                self._health, health_state, xc, out, offset, self._omega_nom, commanded, delivered
+                health, health_state, xc, out, offset, omega_nom, commanded, delivered
             )
             if safe_landing:
                 self._safe_landing_t = k * ts
         report = _new(VehicleReport, (
             m_a, xc[_X], xc[_Y], xc[_Z] + offset, ap.v_n, ap.v_e, ap.v_d, xc[_PSI],
-            xc[_OMEGA] / self._omega_nom, contact == 1, height_agl, safe_landing,
+            xc[_OMEGA] / omega_nom, contact == 1, height_agl, safe_landing,
             health_state.cannot_hold,
         ))
         if timing is not None:
@@ -568,7 +602,7 @@ class Simulation:
         # Skids that met the ground in this tick report it, though the rotor may have lifted the
         # vehicle the plant set down by up to a millimetre before the tick's end.
         self._contact = 1 if flags & (ON_GROUND | TOUCHDOWN) else 0
-        if k + 1 == self._rows:
+        if k + 1 == rows:
             limit = f"End not reached within the time limit of {self._limit:.1f} s"
             self._stop(EndReason.TIME_LIMIT, limit, k + 1)
             return False

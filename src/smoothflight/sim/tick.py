@@ -16,8 +16,9 @@ arithmetic and copying:
 the control vector itself, and calls :func:`record_and_advance`.
 
 The inputs come packed in two arrays besides the autopilot's, the plant's and the log's:
-``reference`` (Δ_k, what the cascade holds, k, m_a, contact, the hold mode: ``REF_*``), which the
-loop writes every tick with one ``struct`` call, and ``run`` (the c.g. offset, the envelope, T_s,
+``reference`` (Δ_k, the feed-forward's last values, k, m_a, contact, the hold mode, the sticks
+held: ``REF_*``), which the loop writes every tick with one ``struct`` call (the sticks held with
+a second one when they change), and ``run`` (the c.g. offset, the envelope, T_s,
 the sub-steps: ``RUN_*``), written once.
 
 Why compiled: every crossing from Python into numba costs ≈ 0.3 µs plus ≈ 0.1 µs per array and
@@ -52,11 +53,12 @@ REF_X, REF_Y, REF_Z, REF_VX, REF_VY, REF_VZ, REF_PSI, REF_M0 = range(8)
 """Δ_k: x_fsm, y_fsm, z_fsm (skids), v_fsm, ψ_fsm and m₀."""
 REF_PSI_LAST, REF_V_D_LAST = 8, 9
 """The previous tick's ψ_fsm and v_fsm,d (the heading-rate and climb-acceleration feed-forward)."""
-REF_HELD = 10
-"""The five sticks the cascade holds (``control.autopilot.begin_tick``), δ_col … δ_t."""
-REF_K, REF_M_A, REF_CONTACT, REF_HOLD = range(REF_HELD + N_STICKS, REF_HELD + N_STICKS + 4)
+REF_K, REF_M_A, REF_CONTACT, REF_HOLD = 10, 11, 12, 13
 """k, m_a, the skids' contact at t_k and the cascade's hold mode (integers, exact in a float64)."""
-REFERENCE_SIZE = REF_HOLD + 1
+REF_HELD = 14
+"""The five sticks the cascade holds (``control.autopilot.begin_tick``), δ_col … δ_t: last, so
+that the loop rewrites them only when they change."""
+REFERENCE_SIZE = REF_HELD + N_STICKS
 # ``run``, fixed for a run.
 RUN_OFFSET, RUN_MAX_TILT, RUN_MAX_SPEED_SQ, RUN_MAX_DISTANCE_SQ, RUN_TS = range(5)
 RUN_SUBSTEPS, RUN_COPY_STICKS = 5, 6
