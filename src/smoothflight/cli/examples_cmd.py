@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from smoothflight.atomic import atomic_write_text
+from smoothflight.atomic import atomic_write_text, output_folder
 from smoothflight.errors import OutputError
 from smoothflight.example_missions import description, example, example_names
 
@@ -15,7 +15,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "examples", help="list the example missions, or copy them out to edit",
         description="List the example missions shipped with smoothflight (name and what each flies). "
         "Any command that takes a mission file takes their paths; --copy DIR writes them into DIR "
-        "(made if missing) for editing, refusing to overwrite a file already there.",
+        "(made if missing, in a folder that exists) for editing, refusing to overwrite a file already there.",
     )
     parser.add_argument("--copy", metavar="DIR", help="copy every example mission into DIR")
     parser.set_defaults(func=run)
@@ -30,6 +30,7 @@ def copy_examples(folder: Path) -> list[Path]:
             raise OutputError(str(target), "already exists; examples --copy does not overwrite files")
     if folder.exists() and not folder.is_dir():
         raise OutputError(str(folder), "is not a directory")
+    output_folder(folder)
     for name, target in zip(names, targets, strict=True):
         atomic_write_text(target, example(name).read_text(encoding="utf-8"))
     return targets
