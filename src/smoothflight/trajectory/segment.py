@@ -50,7 +50,8 @@ class Segment(NamedTuple):
     length: float
     """l_i (m): Eq. 3 over all three axes."""
     time: float
-    """t_i (s): Eq. 4 with p_v ≥ v_ε."""
+    """t_i (s): Eq. 4 with p_v ≥ v_ε; for LAND, as flown: Eq. 4 down to the descent height,
+    then Descent (``trajectory.landing``)."""
     start: int
     """Index (0-based) of the waypoint the segment starts at."""
     panels: int = 1
