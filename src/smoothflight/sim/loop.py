@@ -268,7 +268,7 @@ def _meta(plan: Plan, settings: SimSettings, offset: float, limit: float) -> dic
         "mission": plan.mission.name,
         "source": str(plan.mission.source),
         "configuration": configuration_name(plan),
-        "position": options.position.value,
+        "position": options.position_name,
         "alpha": options.alpha,
         "ends": options.ends.value,
         "speed": options.speed.value,
