@@ -221,15 +221,16 @@ def test_arc_length_rendering_stays_exact_across_a_vanishing_tangent():
 
 def _flight_time(rendering) -> float:
     """From Takeoff's first tick to touchdown's (the first tick on the ground after the takeoff),
-    or to End's for a mission that does not land."""
-    modes, t = rendering.mode, rendering.t
+    or, for a mission that does not land, to the first tick at its last waypoint plus the hover
+    planned there (a hover shorter than a tick is still shown for one, before End)."""
+    plan, modes, t = rendering.plan, rendering.mode, rendering.t
     takeoff = np.flatnonzero(modes == Mode.TAKEOFF)[0]
-    if rendering.plan.mission.lands:
+    if plan.mission.lands:
         landing = np.flatnonzero(modes == Mode.WP_LAND)[0]
         end = landing + np.flatnonzero(rendering.position[landing:, 2] >= 0.0)[0]
-    else:
-        end = np.flatnonzero(modes == Mode.END)[0]
-    return float(t[end] - t[takeoff])
+        return float(t[end] - t[takeoff])
+    last = np.flatnonzero(rendering.i == plan.n)[0]
+    return float(t[last] - t[takeoff]) + plan.hover_times[plan.n]
 
 
 @settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
