@@ -237,10 +237,13 @@ def _flight_time(rendering) -> float:
 @given(mission=missions(max_flight_waypoints=120), plan_options=options)
 def test_the_rendered_total_is_the_plans_within_a_tick_for_any_number_of_segments(mission, plan_options):
     """The tick in which a waypoint is reached is carried into the next state, so the rendered
-    total is the plan's (Eq. 4 + hovers + the landing as flown) within one T_s, not one per segment."""
+    total is the plan's (Eq. 4 + hovers + the landing as flown) within one T_s, not one per segment.
+    A landing adds its own tick once: WP_land hands over to Descent on the tick after the height is
+    reached (the report decides the next tick), and touchdown falls between ticks."""
     plan = build_plan(mission, plan_options)
     rendering = render_plan(plan)
-    assert -TS - 1e-6 <= _flight_time(rendering) - plan.total_time_s <= TS + 1e-6
+    bound = (2.0 if mission.lands else 1.0) * TS + 1e-6
+    assert -bound <= _flight_time(rendering) - plan.total_time_s <= bound
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
