@@ -221,25 +221,29 @@ def test_arc_length_rendering_stays_exact_across_a_vanishing_tangent():
 
 def _flight_time(rendering) -> float:
     """From Takeoff's first tick to touchdown's (the first tick on the ground after the takeoff),
-    or to End's for a mission that does not land."""
-    modes, t = rendering.mode, rendering.t
+    or, for a mission that does not land, to the first tick at its last waypoint plus the hover
+    planned there (a hover shorter than a tick is still shown for one, before End)."""
+    plan, modes, t = rendering.plan, rendering.mode, rendering.t
     takeoff = np.flatnonzero(modes == Mode.TAKEOFF)[0]
-    if rendering.plan.mission.lands:
+    if plan.mission.lands:
         landing = np.flatnonzero(modes == Mode.WP_LAND)[0]
         end = landing + np.flatnonzero(rendering.position[landing:, 2] >= 0.0)[0]
-    else:
-        end = np.flatnonzero(modes == Mode.END)[0]
-    return float(t[end] - t[takeoff])
+        return float(t[end] - t[takeoff])
+    last = np.flatnonzero(rendering.i == plan.n)[0]
+    return float(t[last] - t[takeoff]) + plan.hover_times[plan.n]
 
 
 @settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(mission=missions(max_flight_waypoints=120), plan_options=options)
 def test_the_rendered_total_is_the_plans_within_a_tick_for_any_number_of_segments(mission, plan_options):
     """The tick in which a waypoint is reached is carried into the next state, so the rendered
-    total is the plan's (Eq. 4 + hovers + the landing as flown) within one T_s, not one per segment."""
+    total is the plan's (Eq. 4 + hovers + the landing as flown) within one T_s, not one per segment.
+    A landing adds its own tick once: WP_land hands over to Descent on the tick after the height is
+    reached (the report decides the next tick), and touchdown falls between ticks."""
     plan = build_plan(mission, plan_options)
     rendering = render_plan(plan)
-    assert -TS - 1e-6 <= _flight_time(rendering) - plan.total_time_s <= TS + 1e-6
+    bound = (2.0 if mission.lands else 1.0) * TS + 1e-6
+    assert -bound <= _flight_time(rendering) - plan.total_time_s <= bound
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
