@@ -61,7 +61,7 @@ def plan_options(
         raise ApiError(f"alpha: a tension is for position 'cardinal', not {position!r}")
     mode = PositionMode.LINEAR if position == "linear" else PositionMode.CARDINAL
     tension = CATMULL_ROM_ALPHA if alpha is None else alpha
-    return PlanOptions(position=mode, alpha=tension, ends=ends, speed=speed)
+    return PlanOptions(position=mode, alpha=tension, ends=ends, speed=speed)  # type: ignore[arg-type]  # PlanOptions takes a mode's name and refuses an unknown one
 
 
 def plan(
@@ -197,7 +197,7 @@ def campaign(
         Path(out),
         backend,
         Path(examples) if examples is not None else default_examples_dir(),
-        PlanOptions(ends=ends).ends,
+        PlanOptions(ends=ends).ends,  # type: ignore[arg-type]  # PlanOptions takes a mode's name and refuses an unknown one
         estimator,
         load_vehicle(params, gains),
     )

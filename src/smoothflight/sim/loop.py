@@ -443,9 +443,9 @@ class Simulation:
         )
         self._ap = AutopilotState(config, out.m0)
         self._controls = np.zeros(st.N_CONTROLS)
-        self._controls_buffer = memoryview(self._controls).cast("B")
+        self._controls_buffer = memoryview(self._controls).cast("B")  # type: ignore[arg-type]  # numpy's stubs make ndarray a Buffer from Python 3.12 on
         self._reference = np.zeros(REFERENCE_SIZE)
-        self._reference_buffer = memoryview(self._reference).cast("B")
+        self._reference_buffer = memoryview(self._reference).cast("B")  # type: ignore[arg-type]  # numpy's stubs make ndarray a Buffer from Python 3.12 on
         envelope = settings.envelope
         self._run = np.zeros(RUN_SIZE)
         self._run[[RUN_OFFSET, RUN_MAX_TILT, RUN_MAX_SPEED_SQ, RUN_MAX_DISTANCE_SQ, RUN_TS]] = (
@@ -453,7 +453,7 @@ class Simulation:
         )
         self._run[[RUN_SUBSTEPS, RUN_COPY_STICKS]] = (settings.substeps, self._servos is None)
         ap = self._ap
-        self._held = None
+        self._held: Sticks | None = None
         fused = self._servos is None and not timed
         # What every tick reads and never replaces, in one attribute (one load, not twenty); the
         # arrays are updated in place.
@@ -623,6 +623,7 @@ class Simulation:
             last = max(self.k - 1, 0) * self.ts  # the last tick flown, the log's last row
             self._stop(EndReason.INTERRUPTED, f"interrupted at t = {last:.2f} s", self.k)
         end, detail, n, ts = self._end, self.detail, self._n, self.ts
+        assert end is not None  # _stop set it
         settings, fsm = self._settings, self._fsm
         table = self._table[:n]
         table[:, 0] = np.arange(n) * ts

@@ -72,7 +72,8 @@ def _check_climb_rates(plan: Plan) -> None:
         return
     u = np.linspace(0.0, 1.0, SLOPE_SAMPLES)
     powers = np.stack([3.0 * u**2, 2.0 * u, np.ones_like(u)])
-    derivatives = [np.array([s[axis][:3] for s in flight]) @ powers for axis in (1, 2, 3)]
+    axes = zip(*((s.x, s.y, s.z) for s in flight), strict=True)
+    derivatives = [np.array([c[:3] for c in cubics]) @ powers for cubics in axes]
     slope = np.abs(derivatives[2]) / np.maximum(np.sqrt(sum(d * d for d in derivatives)), 1e-300)
     peaks = -minimum_speeds(-np.array([s.v for s in flight])) * slope.max(axis=1)
     over = np.flatnonzero(peaks > envelope.MAX_CLIMB_RATE_MPS)
