@@ -90,7 +90,7 @@ def test_ctrl_c_in_fly_writes_the_summary_and_log_of_what_was_flown_and_exits_13
     process.send_signal(signal.SIGINT)
     out, _ = process.communicate(timeout=120)
     assert process.returncode == 130
-    assert "NOT completed: interrupted at t = " in out and "realtime: FSM + autopilot" in out
+    assert "hover: interrupted: interrupted at t = " in out and "realtime: FSM + autopilot" in out
     flown = read_log(log)
     assert flown.meta["end_reason"] == "interrupted"
     assert 0.98 - 1e-9 <= flown["t"][-1] < 30.0  # at least the 50 ticks before the first status line

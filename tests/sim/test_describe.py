@@ -150,6 +150,11 @@ LANDING = {"t_s": 42.0, "reason": "10.0 m from the reference (limit 10 m)"}
             "stopped",
             "End not reached within 99.0 s",
         ),
+        (
+            {"completed": False, "end_reason": "interrupted", "end_detail": "interrupted at t = 1.00 s"},
+            "interrupted",
+            "interrupted at t = 1.00 s",
+        ),
     ],
     ids=[
         "completed",
@@ -158,6 +163,7 @@ LANDING = {"t_s": 42.0, "reason": "10.0 m from the reference (limit 10 m)"}
         "pilot-abort",
         "lost-after-safe-landing",
         "time-limit",
+        "interrupted",
     ],
 )
 def test_the_outcome_leads_with_what_decided_it(meta, kind, why):

@@ -219,23 +219,30 @@ def test_sensor_seeds_are_valid_repeatable_and_distinct_per_run_seed(seed, step)
 
 def test_descent_is_entered_on_the_sonar_height_not_on_the_estimated_altitude():
     """§6.5: the Descent state takes the independent sensor. The sonar (10 Hz, held between
-    samples) and −ẑ differ; the WP_land → Descent handover follows the sonar's reading."""
-    flight = short_flight()
-    log = flight.log
-    event = next(e for e in flight.events if e.target is Mode.DESCENT)
-    tick = round(event.t_s / FsmConfig().ts_s) - 1  # the report of tick k decides the transition at t_(k+1)
-    landing = np.flatnonzero(log["m0"] == int(Mode.WP_LAND))
-    sonar = log["height_agl"]
-    below = landing[sonar[landing] <= Settings().descent_height_m]
-    assert below[0] == tick
-    assert event.reason == f"height {sonar[tick]:.2f} m"
-    offset = log.meta[REFERENCE_OFFSET_KEY]
-    estimated = -(log["z_hat"] + offset)
-    below_estimate = landing[estimated[landing] <= Settings().descent_height_m]
-    assert below_estimate[0] != tick
-    # The sonar height is the skids' true height within its noise (σ 0.02 m) and a 0.1 s hold.
-    true_height = -(log["z"] + offset)
-    assert abs(sonar[tick] - true_height[tick]) < 0.02 * 4 + 0.1 * abs(log["vz_fsm"][tick])
+    samples) and −ẑ differ; the WP_land → Descent handover follows the sonar's reading on every
+    seed, and on some seed the estimate reads another height at the handover or crosses on another
+    tick (else the flights could not tell the two apart)."""
+    crossings_differ = []
+    for seed in range(4):
+        flight = short_flight(seed)
+        log = flight.log
+        event = next(e for e in flight.events if e.target is Mode.DESCENT)
+        tick = round(event.t_s / FsmConfig().ts_s) - 1  # the report of tick k decides the transition at t_(k+1)
+        landing = np.flatnonzero(log["m0"] == int(Mode.WP_LAND))
+        sonar = log["height_agl"]
+        below = landing[sonar[landing] <= Settings().descent_height_m]
+        assert below[0] == tick
+        assert event.reason == f"height {sonar[tick]:.2f} m"
+        offset = log.meta[REFERENCE_OFFSET_KEY]
+        estimated = -(log["z_hat"] + offset)
+        below_estimate = landing[estimated[landing] <= Settings().descent_height_m]
+        crossings_differ.append(
+            below_estimate[0] != tick or f"{estimated[tick]:.2f}" != f"{sonar[tick]:.2f}"
+        )
+        # The sonar height is the skids' true height within its noise (σ 0.02 m) and a 0.1 s hold.
+        true_height = -(log["z"] + offset)
+        assert abs(sonar[tick] - true_height[tick]) < 0.02 * 4 + 0.1 * abs(log["vz_fsm"][tick])
+    assert any(crossings_differ)
 
 
 def test_the_hover_example_flies_to_completion_on_the_estimate_in_the_papers_wind():

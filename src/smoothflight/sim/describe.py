@@ -176,4 +176,6 @@ def outcome(meta: Mapping[str, Any]) -> Outcome:
         return Outcome("pilot abort", f"{detail}, after the pilot's abort")
     if landing is not None:
         detail += f", after a safe landing commanded for {commanded}"
+    if end == "interrupted":
+        return Outcome("interrupted", detail)
     return Outcome("stopped" if end == "time-limit" else "lost", detail)
