@@ -227,7 +227,8 @@ def test_descent_is_entered_on_the_sonar_height_not_on_the_estimated_altitude():
         flight = short_flight(seed)
         log = flight.log
         event = next(e for e in flight.events if e.target is Mode.DESCENT)
-        tick = round(event.t_s / FsmConfig().ts_s) - 1  # the report of tick k decides the transition at t_(k+1)
+        # The report of tick k decides the transition at t_(k+1).
+        tick = round(event.t_s / FsmConfig().ts_s) - 1
         landing = np.flatnonzero(log["m0"] == int(Mode.WP_LAND))
         sonar = log["height_agl"]
         below = landing[sonar[landing] <= Settings().descent_height_m]
