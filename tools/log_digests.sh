@@ -6,7 +6,7 @@
 set -eu
 here=$(cd "$(dirname "$0")/.." && pwd)
 src=$(cd "${1:-$here}" && pwd)
-python=${PYTHON:-/work/main/.venv/bin/python}
+python=${PYTHON:-$here/.venv/bin/python}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 fly() {

@@ -251,7 +251,7 @@ def test_the_hover_example_flies_to_completion_on_the_estimate_in_the_papers_win
     assert flight.completed, flight.detail
     assert flight_problems(flight.log, lands=True, flies=False) == []
     # The filter's open-loop accuracy on the plant (tests/estimation: position RMS under 0.6 m) holds
-    # in the loop, and the vehicle tracks within it: on the true state it holds 0.041 m (docs/sim.md),
+    # in the loop, and the vehicle tracks within it: on the true state it holds about 0.02 m (docs/sim.md),
     # so nearly all of the error on the estimate is what the estimate gets wrong.
     assert estimate_metrics(flight.log).position_rms_m < 0.6
     assert flight_metrics(flight.log).position_error_m < 0.6
