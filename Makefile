@@ -14,6 +14,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 demo: $(STAMP)
+	mkdir -p out
 	$(BIN)/smoothflight plan examples/square-30.yaml --plot out/square-30-plan.png
 	$(BIN)/smoothflight fly examples/square-30.yaml --config sr --seed 1 --plot out/square-30-fly.png --log out/square-30-fly.csv
 	$(BIN)/smoothflight campaign --suite quick --out out/campaign-quick
