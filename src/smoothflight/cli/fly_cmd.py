@@ -29,7 +29,7 @@ from smoothflight.cli.smoothing_args import (
     options_from_args,
     render_mode_from_args,
 )
-from smoothflight.cli.values import bounded_float
+from smoothflight.cli.values import bounded_float, whole_number
 from smoothflight.cli.vehicle_args import add_vehicle_arguments, vehicle_from_args
 from smoothflight.errors import MissionError, UnknownNameError, UsageError
 from smoothflight.formats.geojson import write_geojson
@@ -124,13 +124,7 @@ def parse_wind(text: str) -> float:
 
 
 def parse_seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise UsageError(f"--seed: must be an integer >= 0, got {text!r}") from None
-    if value < 0:
-        raise UsageError(f"--seed: must be an integer >= 0, got {text}")
-    return value
+    return whole_number(text, "--seed", 0)
 
 
 def parse_manual(texts: list[str]) -> tuple[tuple[float, float], ...]:

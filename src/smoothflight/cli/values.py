@@ -20,12 +20,17 @@ def bounded_float(text: str, label: str, low: float, high: float = math.inf, uni
     return value
 
 
-def positive_int(text: str, label: str) -> int:
-    """An integer >= 1 given for ``label`` (an option), or a UsageError naming it."""
+def whole_number(text: str, label: str, minimum: int) -> int:
+    """An integer >= ``minimum`` given for ``label`` (an option), or a UsageError naming it."""
     try:
         value = int(text)
     except ValueError:
-        raise UsageError(f"{label}: must be an integer >= 1, got {text!r}") from None
-    if value < 1:
-        raise UsageError(f"{label}: must be an integer >= 1, got {value}")
+        raise UsageError(f"{label}: must be an integer >= {minimum}, got {text!r}") from None
+    if value < minimum:
+        raise UsageError(f"{label}: must be an integer >= {minimum}, got {value}")
     return value
+
+
+def positive_int(text: str, label: str) -> int:
+    """An integer >= 1 given for ``label`` (an option), or a UsageError naming it."""
+    return whole_number(text, label, 1)
