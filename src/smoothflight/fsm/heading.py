@@ -1,4 +1,4 @@
-"""The heading reference ψ (§6.1, §6.4): measured from north towards east, kept in [−π, π]."""
+"""The heading reference ψ (§6.1, §6.4): measured from north towards east, kept in [−π, π)."""
 
 from __future__ import annotations
 
@@ -6,6 +6,7 @@ import math
 
 from numba import njit
 
+from smoothflight import angles
 from smoothflight.trajectory.plan import Plan
 from smoothflight.trajectory.segment import SegmentKind, horner_derivative, point
 
@@ -16,12 +17,8 @@ DEGENERATE_M = 1e-9
 # segment tick (fsm/segment_tick.py) turns the heading with them; Python calls them too.
 
 
-@njit("float64(float64)", cache=True)
-def wrap(angle: float) -> float:
-    """``angle`` in [−π, π]."""
-    if -math.pi <= angle <= math.pi:
-        return angle
-    return math.atan2(math.sin(angle), math.cos(angle))
+wrap = njit("float64(float64)", cache=True)(angles.wrap_pi)
+"""``smoothflight.angles.wrap_pi`` compiled: ``angle`` in [−π, π)."""
 
 
 @njit("float64(float64, float64, float64)", cache=True)

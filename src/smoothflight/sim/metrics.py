@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from smoothflight.angles import wrap_pi
+from smoothflight.angles import wrap_pi_array
 from smoothflight.sim.log import ERROR_START, HAT_START, INPUT_START, STATE_START, FlightLog
 
 REFERENCE_OFFSET_KEY = "reference_point_below_cg_m"
@@ -84,7 +84,7 @@ def tracking_errors(log: FlightLog) -> dict[str, np.ndarray]:
         "z": np.abs(log["z"] + offset - log["z_fsm"]),
         "phi": np.abs(log["phi"] - log["phi_ref"]),
         "theta": np.abs(log["theta"] - log["theta_ref"]),
-        "psi": np.abs(wrap_pi(log["psi"] - log["psi_fsm"])),
+        "psi": np.abs(wrap_pi_array(log["psi"] - log["psi_fsm"])),
         "vx": np.abs(v_n - log["vx_fsm"]),
         "vy": np.abs(v_e - log["vy_fsm"]),
         "vz": np.abs(v_d - log["vz_fsm"]),

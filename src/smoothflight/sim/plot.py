@@ -15,7 +15,7 @@ from typing import IO
 import numpy as np
 from matplotlib.figure import Figure
 
-from smoothflight.angles import wrap_pi
+from smoothflight.angles import wrap_pi_array
 from smoothflight.fsm import Mode
 from smoothflight.sim.describe import estimator_text, fault_notes, outcome, touchdown_text, wind_text
 from smoothflight.sim.log import FlightLog
@@ -135,7 +135,7 @@ def unwrapped_heading(log: FlightLog, name: str = "psi") -> tuple[np.ndarray, np
     as the reference plus its unwrapped difference from it, so ±180° shows no jumps and a spin
     climbs by 360° a turn."""
     psi_fsm = _unwrap(log["psi_fsm"])
-    return psi_fsm, psi_fsm + _unwrap(wrap_pi(log[name] - log["psi_fsm"]))
+    return psi_fsm, psi_fsm + _unwrap(wrap_pi_array(log[name] - log["psi_fsm"]))
 
 
 def _horizontal_and_climb(log: FlightLog, suffix: str = "") -> tuple[np.ndarray, np.ndarray]:
