@@ -274,11 +274,6 @@ def test_validation_raises_only_mission_errors_and_accepts_only_valid_missions()
         counts["examples"] += 1
         try:
             mission = make_mission("fuzz", points, limits)
-        except MissionError as error:
-            assert not built_valid, error
-            assert "\n" not in str(error)
-            return
-        try:
             check_turns(mission)
         except MissionError as error:
             assert not built_valid, error

@@ -26,8 +26,7 @@ from smoothflight.sim.loop import SimSettings
 from smoothflight.sim.loop import fly as fly_plan
 from smoothflight.sim.metrics import Metrics, flight_metrics
 from smoothflight.sim.vehicle import Vehicle, load_vehicle
-from smoothflight.trajectory.build import build_plan
-from smoothflight.trajectory.feasibility import check_envelope
+from smoothflight.trajectory.feasibility import flyable_plan
 from smoothflight.trajectory.plan import Plan, PlanOptions, PositionMode
 
 __all__ = ["ApiError", "Flight", "campaign", "fly", "load_mission", "plan", "trim"]
@@ -73,9 +72,7 @@ def plan(
 ) -> Plan:
     """The smoothed plan (§5) of a mission or a mission file, as ``smoothflight plan`` builds it,
     refused (MissionError) where the autopilot could not follow it (``trajectory.feasibility``)."""
-    built = build_plan(_mission(mission), plan_options(position, speed, ends, alpha))
-    check_envelope(built)
-    return built
+    return flyable_plan(_mission(mission), plan_options(position, speed, ends, alpha))
 
 
 @dataclass(frozen=True)
@@ -116,9 +113,7 @@ def _smoothing(options: PlanOptions) -> str:
 def _plan_for(what: Plan | Mission | str | Path, config: str | None) -> Plan:
     if not isinstance(what, Plan):
         options = configuration(config).options() if config is not None else plan_options()
-        built = build_plan(_mission(what), options)
-        check_envelope(built)
-        return built
+        return flyable_plan(_mission(what), options)
     if config is not None:
         wanted, given = configuration(config).options(what.options.ends), what.options
         if (wanted.position, wanted.speed) != (given.position, given.speed) or (

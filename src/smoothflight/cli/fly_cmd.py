@@ -42,8 +42,7 @@ from smoothflight.sim.log import write_log
 from smoothflight.sim.loop import Flight, SimSettings, Simulation
 from smoothflight.sim.metrics import EFFORT_KEYS, ERROR_KEYS, estimate_metrics, flight_metrics
 from smoothflight.sim.plot import write_flight_plot
-from smoothflight.trajectory.build import build_plan
-from smoothflight.trajectory.feasibility import check_envelope
+from smoothflight.trajectory.feasibility import flyable_plan
 from smoothflight.trajectory.plan import PlanOptions
 from smoothflight.trajectory.render import sample_plan
 
@@ -184,8 +183,7 @@ def run(args: argparse.Namespace) -> int:
     mission = load_for_flight(args)
     if args.geojson and mission.home is None:
         raise MissionError(mission.source, "GeoJSON needs a geodetic home: the mission has none", "home")
-    plan = build_plan(mission, options)
-    check_envelope(plan)
+    plan = flyable_plan(mission, options)
     simulation = Simulation(
         plan, settings, autopilot=vehicle.autopilot, params=vehicle.params, timed=args.realtime
     )

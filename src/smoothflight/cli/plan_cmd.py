@@ -8,8 +8,7 @@ import argparse
 from smoothflight.atomic import require_folder
 from smoothflight.cli.mission_args import add_mission_arguments, load_for_flight
 from smoothflight.cli.smoothing_args import add_smoothing_arguments, options_from_args
-from smoothflight.trajectory.build import build_plan
-from smoothflight.trajectory.feasibility import check_envelope
+from smoothflight.trajectory.feasibility import flyable_plan
 from smoothflight.trajectory.plan import Plan
 from smoothflight.trajectory.serialise import plan_to_json
 
@@ -69,8 +68,7 @@ def run(args: argparse.Namespace) -> int:
     for output in (args.plot, args.geojson):
         if output:
             require_folder(output)
-    plan = build_plan(load_for_flight(args), options)
-    check_envelope(plan)
+    plan = flyable_plan(load_for_flight(args), options)
     if args.geojson:
         from smoothflight.formats.geojson import write_geojson
         from smoothflight.trajectory.render import sample_plan

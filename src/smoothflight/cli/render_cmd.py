@@ -20,8 +20,7 @@ from smoothflight.cli.values import bounded_float
 from smoothflight.cli.vehicle_args import add_vehicle_arguments, vehicle_from_args
 from smoothflight.fsm import FsmConfig, Mode
 from smoothflight.fsm.render import COLUMNS, Rendering, flight_time_s, render_plan, segment_times, visits
-from smoothflight.trajectory.build import build_plan
-from smoothflight.trajectory.feasibility import check_envelope
+from smoothflight.trajectory.feasibility import flyable_plan
 
 TS_RANGE_S = (1e-4, 1.0)
 """``--ts`` accepts sample times in this range (s): the paper flies 0.02 s."""
@@ -69,8 +68,7 @@ def run(args: argparse.Namespace) -> int:
         if output:
             require_folder(output)
     mission = load_for_flight(args)
-    plan = build_plan(mission, options)
-    check_envelope(plan)
+    plan = flyable_plan(mission, options)
     rendering = render_plan(plan, config)
     if args.csv:
         atomic_write_text(args.csv, csv_text(rendering))

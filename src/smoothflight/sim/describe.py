@@ -40,8 +40,8 @@ class FaultNote:
 
 @dataclass(frozen=True)
 class Outcome:
-    """How a run ended: ``kind`` is completed, safe landing, hard touchdown, pilot abort, lost or
-    stopped (the time limit), and ``why`` the reason, first what decided it."""
+    """How a run ended: ``kind`` is completed, safe landing, hard touchdown, pilot abort, lost,
+    stopped (the time limit) or interrupted, and ``why`` the reason, first what decided it."""
 
     kind: str
     why: str

@@ -17,8 +17,9 @@ import numpy as np
 
 from smoothflight import envelope
 from smoothflight.errors import MissionError
-from smoothflight.mission import V_EPSILON
-from smoothflight.trajectory.plan import Plan
+from smoothflight.mission import V_EPSILON, Mission
+from smoothflight.trajectory.build import build_plan
+from smoothflight.trajectory.plan import Plan, PlanOptions
 from smoothflight.trajectory.segment import Segment, SegmentKind, scheduled_speed, tangent
 from smoothflight.trajectory.timing import minimum_speeds
 
@@ -86,3 +87,11 @@ def _check_climb_rates(plan: Plan) -> None:
             f" the {envelope.MAX_CLIMB_RATE_MPS:g} m/s the autopilot follows (a longer leg or a lower speed)",
             mission.label(segment.start + 1),
         )
+
+
+def flyable_plan(mission: Mission, options: PlanOptions | None = None) -> Plan:
+    """``build_plan``'s plan of ``mission``, refused where the autopilot could not follow it
+    (:func:`check_envelope`): the plan every command and the API fly or render."""
+    plan = build_plan(mission, options or PlanOptions())
+    check_envelope(plan)
+    return plan
