@@ -22,6 +22,8 @@ import itertools
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
+from numba import njit
+
 from smoothflight.control.pid import ControlError, PidGains
 from smoothflight.trajectory.segment import Cubic, horner
 
@@ -195,3 +197,30 @@ def schedule_step(
         current[j] = _blend(start[j], current[j], h)
     state.current = tuple(current)
     return state.current
+
+
+@njit("boolean(float64[:, ::1], float64[:, ::1], float64[::1], float64[:, ::1], int64, float64, float64)",
+      cache=True)
+def transition_tick(start, target, changing, gains, ticks, h_s, transition_s):
+    """:func:`schedule_step`'s tick of a transition under way, compiled for the closed loop's
+    ordinary ticks: the gains at ``ticks`` samples of h_s since the switch into ``gains``' first
+    rows (one per loop, Kp Ti Td Kd), the loops flagged in ``changing`` blended from ``start``,
+    the others at ``target``; True once the transition is over (the gains are ``target``'s).
+    The same arithmetic as :func:`hermite_blend` and ``_blend``."""
+    tau = ticks * h_s / transition_s if transition_s > 0.0 else 1.0
+    loops = target.shape[0]
+    if tau >= 1.0:
+        gains[:loops] = target
+        return True
+    h = ((HERMITE_ALPHA0[0] * tau + HERMITE_ALPHA0[1]) * tau + HERMITE_ALPHA0[2]) * tau + HERMITE_ALPHA0[3]
+    for j in range(loops):
+        if changing[j] == 0.0:
+            gains[j, :] = target[j]
+            continue
+        kp0, ti0, td0, kd0 = start[j, 0], start[j, 1], start[j, 2], start[j, 3]
+        kp1, ti1, td1, kd1 = target[j, 0], target[j, 1], target[j, 2], target[j, 3]
+        gains[j, 0] = kp0 + (kp1 - kp0) * h
+        gains[j, 1] = ti0 if ti0 == ti1 else ti0 + (ti1 - ti0) * h
+        gains[j, 2] = td0 + (td1 - td0) * h
+        gains[j, 3] = kd0 + (kd1 - kd0) * h
+    return False

@@ -13,6 +13,7 @@ __all__ = [
     "log",
     "loop",
     "metrics",
+    "ordinary",
     "plot",
     "tick",
     "touchdown",

@@ -31,6 +31,8 @@ import math
 from dataclasses import dataclass
 from typing import cast
 
+from numba import njit
+
 from smoothflight.control.autopilot import StuckServo
 from smoothflight.control.manual import Sticks
 from smoothflight.fsm import Mode, Outputs
@@ -116,3 +118,34 @@ def health_step(
                 return (f"servo d_{Sticks._fields[j]} {error:.2f} from its command for "
                         f"{limits.persistence_s:g} s")
     return ""
+
+
+_TAKEOFF, _HOVER, _WP_FOLLOW = int(Mode.TAKEOFF), int(Mode.HOVER), int(Mode.WP_FOLLOW)
+"""``ARMED_MODES`` as the compiled check reads them."""
+
+
+@njit(
+    "int64(float64[::1], float64, float64, float64, int64, float64, float64, float64, float64, float64, "
+    "int64, int64)",
+    cache=True,
+)
+def rotor_ticks_after(
+    seen, x_fsm, y_fsm, z_fsm, m0, offset_m, omega_nom, max_distance_m, max_tilt_rad, min_ratio, rotor_ticks,
+    persistent,
+):
+    """:func:`health_step` compiled for a flight without actuator faults, for the closed loop's
+    ordinary ticks: the rotor-speed count after this tick, or −1 when the monitor trips (the loop
+    then leaves the tick to :func:`health_step`, which words the reason). The same arithmetic."""
+    if m0 != _TAKEOFF and m0 != _HOVER and m0 != _WP_FOLLOW:
+        return rotor_ticks
+    dx, dy, dz = seen[_X] - x_fsm, seen[_Y] - y_fsm, seen[_Z] + offset_m - z_fsm
+    if math.sqrt(dx * dx + dy * dy + dz * dz) > max_distance_m:
+        return -1
+    phi, theta = seen[_PHI], seen[_THETA]
+    tilt = -phi if phi < 0.0 else phi
+    if theta > tilt or -theta > tilt:
+        tilt = -theta if theta < 0.0 else theta
+    if tilt > max_tilt_rad:
+        return -1
+    rotor_ticks = rotor_ticks + 1 if seen[_OMEGA] / omega_nom < min_ratio else 0
+    return -1 if rotor_ticks >= persistent else rotor_ticks

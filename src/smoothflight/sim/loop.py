@@ -65,6 +65,7 @@ from smoothflight.sim.estimator import EstimatorSettings, start_estimator
 from smoothflight.sim.health import HealthLimits, HealthState, health_step
 from smoothflight.sim.log import WIND_START, FlightLog, empty_table
 from smoothflight.sim.metrics import REFERENCE_OFFSET_KEY
+from smoothflight.sim.ordinary import OrdinaryRun
 from smoothflight.sim.tick import (
     ATTITUDE,
     DISTANCE,
@@ -375,6 +376,7 @@ class Simulation:
         "_limit",
         "_n",
         "_offset",
+        "_ordinary",
         "_out",
         "_pilot",
         "_plan",
@@ -472,6 +474,16 @@ class Simulation:
         self._reset = False
         self._n = 0
         self.k = 0
+        # The ordinary ticks flown in one compiled call (sim/ordinary.py) where no Python runs inside
+        # a tick: no estimator, no sensor or actuator fault, not timed.
+        self._ordinary = (
+            OrdinaryRun(
+                self._fsm.machine, config, settings.health, self._health_state, m_a_at, offset,
+                float(p[prm.OMEGA_NOM]), min(rows - 1, k_lost),
+                (self._table, self._reference, self._run, self.x, self._controls, self._wind, p),
+            )
+            if fused and self._estimator is None and sensor_errors is None else None
+        )
 
     @property
     def time_s(self) -> float:
@@ -611,10 +623,32 @@ class Simulation:
         return True
 
     def run(self) -> None:
-        """Step until the run ends."""
-        step = self.step
-        while step():
-            pass
+        """Step until the run ends: the ordinary ticks in compiled runs (sim/ordinary.py), each tick
+        that needs Python by :meth:`step`."""
+        step, ordinary = self.step, self._fly_ordinary
+        while True:
+            if self._ordinary is not None:
+                ordinary()
+            if not step():
+                return
+
+    def _fly_ordinary(self) -> None:
+        """The ticks from k up to the next one that needs Python, in one compiled call; the
+        simulation's state then as :meth:`step` would have left it."""
+        run, ap, health_state = self._ordinary, self._ap, self._health_state
+        assert run is not None  # run() calls this only with an ordinary run
+        if self._safe_landing or self._reset or health_state.stuck is not None or ap.psi_fsm is None:
+            return
+        if self.k >= run.stop_k:
+            self._ordinary = None  # a fault's start or the time limit is reached: Python to the end
+            return
+        held = self._config.ground
+        if held is not self._held:
+            _HELD.pack_into(self._reference_buffer, _HELD_OFFSET, *held)
+            self._held = held
+        if run.fly(self.k, self._flags, self._contact, self._fsm, ap, health_state):
+            self.k, self._flags, self._contact, self._fsm, self._out = run.result(self._fsm, ap, health_state)
+            self._sticks_man = None
 
     def finish(self, pacing: Pacing | None = None) -> Flight:
         """The :class:`Flight` of the ticks flown, with ``pacing``'s figures when it was paced; a run
