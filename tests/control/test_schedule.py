@@ -5,6 +5,7 @@ from __future__ import annotations
 import itertools
 import math
 
+import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
@@ -17,6 +18,7 @@ from smoothflight.control.schedule import (
     SchedulerState,
     hermite_blend,
     schedule_step,
+    transition_tick,
 )
 
 H = 0.02
@@ -197,3 +199,27 @@ def test_speed_schedules_refuse_unknown_sets_and_speeds_that_do_not_rise():
         GainTable(("a",), sets, modes, 1.0, {"forward": ((5.0, "hover"), (5.0, "hover"))})
     with pytest.raises(ControlError, match="unknown gain set 'forward'"):
         GainTable(("a",), sets, modes, 1.0)
+
+
+def test_the_compiled_transition_tick_is_schedule_steps_blend_bit_for_bit():
+    """Every tick of a transition between two sets: ``transition_tick`` writes the gains
+    ``schedule_step`` returns, and says settled on the tick they reach the new set."""
+    t = table()
+    state = SchedulerState(t, 4)
+    schedule_step(t, state, 4, H)
+    schedule_step(t, state, 5, H)  # the switch: τ = 0
+    start, target = np.array(state.start), np.array(state.target)
+    changing = np.zeros(len(t.loops))
+    changing[list(state.changing)] = 1.0
+    assert changing.any()
+    gains = np.zeros((len(t.loops) + 3, 4))
+    ticks = 0
+    while True:
+        expected = schedule_step(t, state, 5, H)
+        ticks += 1
+        settled = transition_tick(start, target, changing, gains, ticks, H, t.transition_s)
+        assert gains[:len(t.loops)].tobytes() == np.array(expected).tobytes()
+        assert settled == (state.current is state.target)
+        if settled:
+            break
+    assert ticks == pytest.approx(t.transition_s / H, abs=1)
