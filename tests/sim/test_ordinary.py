@@ -58,6 +58,7 @@ def test_a_run_flies_the_log_the_reference_steps_fly_with_most_ticks_compiled(
 
 LIMITS = HealthLimits()
 
+
 @settings(max_examples=300, deadline=None)
 @given(
     m0=hs.sampled_from(list(Mode)),
