@@ -32,6 +32,8 @@ a non-finite state, the vehicle outside the :class:`Envelope`, or the time limit
 
 One tick is :meth:`Simulation.step`, so a caller can pace the ticks or stop between them;
 :func:`fly` is the simulation's set-up, its ticks to the end, and :meth:`Simulation.finish`.
+:meth:`Simulation.run` flies the ticks in which nothing but arithmetic happens many at a time in
+one compiled call (sim/ordinary.py, the same arithmetic) and the others by ``step``.
 """
 
 from __future__ import annotations
