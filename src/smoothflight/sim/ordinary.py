@@ -16,8 +16,9 @@ tick of ``sim.tick.control_and_advance``), and stops before the first tick that 
 - the monitor trips, End is reached, x(t_k) is outside the envelope, x is not finite, the tick
   is the last one before the time limit or the one a fault starts at (``stop_k``).
 
-Every check of a tick comes before anything of it is written, so the tick it stops before is
-flown whole by ``Simulation.step``, the reference. The loop uses it where no Python runs inside a
+Every check of a tick comes before anything of it is written (but Δ_k into the tick's
+``reference`` array, which ``step`` writes again), so the tick it stops before is flown whole by
+``Simulation.step``, the reference. The loop uses it where no Python runs inside a
 tick anyway (no estimator, no sensor or actuator fault, not timed; docs/sim.md "Speed").
 """
 
