@@ -38,6 +38,9 @@ class VehicleReport(NamedTuple):
     cannot_hold: bool = False
     """With ``safe_landing``: the vehicle cannot hold its position (a cyclic servo stuck), so the
     safe landing descends as soon as its reference has stopped, without the hold."""
+    launch: bool = True
+    """The runup gate: Runup waits with the rotor at speed until it opens (a live vehicle armed
+    and waiting for a takeoff or mission start command)."""
 
 
 class Outputs(NamedTuple):

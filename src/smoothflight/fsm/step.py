@@ -110,10 +110,13 @@ def _ground(state: FsmState, report: VehicleReport) -> tuple[FsmState, Outputs]:
 
 
 def _runup(state: FsmState, report: VehicleReport) -> tuple[FsmState, Outputs]:
-    """Runup waits for Ω near nominal (§6.1), or aborts to Ground after ``runup_timeout_s``."""
+    """Runup waits for Ω near nominal (§6.1) and the launch gate, or aborts to Ground after
+    ``runup_timeout_s`` without Ω near nominal."""
     config = state.machine.config
     ratio = report.rotor_speed_ratio
     if abs(ratio - 1.0) <= config.rotor_tolerance:
+        if not report.launch:
+            return _held(state, Mode.RUNUP, 1, state.events)  # at speed: the timeout restarts
         return _start_takeoff(state, f"rotor speed {ratio:.3f} of nominal")
     if state.ticks * state.machine.ts >= config.runup_timeout_s - TIME_SLACK_S:
         reason = f"runup timeout: rotor speed {ratio:.3f} of nominal after {config.runup_timeout_s:g} s"

@@ -45,11 +45,12 @@ from enum import StrEnum
 
 import numpy as np
 
+from smoothflight.angles import wrap_pi
 from smoothflight.control.autopilot import AutopilotConfig, AutopilotState, begin_tick, end_tick
 from smoothflight.control.gains import load_config
 from smoothflight.control.manual import StickLog, Sticks, pilot_sticks
 from smoothflight.errors import SmoothflightError
-from smoothflight.fsm import Event, FsmConfig, Mode, Outputs, VehicleReport, initial_state
+from smoothflight.fsm import Event, FsmConfig, FsmState, Mode, Outputs, VehicleReport, initial_state
 from smoothflight.fsm import step as fsm_step
 from smoothflight.fsm.rejoin import rejoin_time_bound_s
 from smoothflight.native import entry
@@ -392,7 +393,11 @@ class Simulation:
         "_wind",
         "control_us",
         "detail",
+        "external",
         "k",
+        "launch",
+        "open_ended",
+        "sticks",
         "ts",
         "x",
     )
@@ -472,6 +477,17 @@ class Simulation:
         self._reset = False
         self._n = 0
         self.k = 0
+        # Hooks for a caller that commands the vehicle between ticks (sim/live.py); their defaults
+        # leave the tick as it is.
+        self.launch = True
+        """The runup gate: Runup takes off only while it is open."""
+        self.external: Outputs | None = None
+        """A reference supplied from outside for the next tick: the autopilot flies it (m_a = 1)
+        while the FSM, told m_a = 0, follows the vehicle in Pilot_assist (rejoin as after it)."""
+        self.sticks: Sticks | None = None
+        """The pilot's sticks δ_man from outside: m_a = 0 while they are set."""
+        self.open_ended = False
+        """End reached in the air does not end the run (the caller holds the vehicle there)."""
 
     @property
     def time_s(self) -> float:
@@ -507,6 +523,85 @@ class Simulation:
         metadata the metrics need."""
         return FlightLog(self._table[:self.k], {REFERENCE_OFFSET_KEY: self._offset})
 
+    # What a caller that commands the vehicle between ticks uses (sim/live.py), beside the hooks
+    # ``launch``, ``external``, ``sticks`` and ``open_ended``.
+
+    @property
+    def fsm(self) -> FsmState:
+        """The FSM's state after the last tick."""
+        return self._fsm
+
+    def replace_fsm(self, state: FsmState) -> None:
+        """Go on from ``state`` (its k the next tick's, its events the log so far): a new plan, or
+        a δ_ext of the caller's, takes effect at the next tick; Δ is ``state``'s outputs."""
+        self._fsm, self._out = state, state.outputs
+
+    @property
+    def applied(self) -> Sticks:
+        """The sticks δ the last tick applied."""
+        return self._ap.applied()
+
+    @property
+    def safe_landing(self) -> str:
+        """Why a safe landing (hold, then land) is commanded; "" when none is."""
+        return self._safe_landing
+
+    def command_landing(self, reason: str) -> None:
+        """Command the FSM's safe landing (hold, then land where the vehicle is) with ``reason``,
+        as the health monitor does; "" withdraws a commanded one and the monitor watches again."""
+        self._safe_landing = reason
+        self._safe_landing_t = self.k * self.ts if reason else math.nan
+
+    @property
+    def estimate(self) -> np.ndarray | None:
+        """x̂ of the last tick flown (``plant.state`` order); None without an estimator or before
+        the filter has started."""
+        if self._estimator is None or self.k == 0:
+            return None
+        row = self._estimator.table[self.k - 1, :st.N_STATE]
+        return None if math.isnan(row[st.X]) else row.copy()
+
+    def place(self, x_m: float, y_m: float, psi_rad: float, fuel_kg: float) -> None:
+        """Before the first tick: the vehicle rests at (x, y) with heading ψ and ``fuel_kg`` on
+        board, and the FSM starts from there (its takeoff climbs from there, fsm/rejoin.py)."""
+        self.x[:] = st.ground_state(self._arrays[16], x_m, y_m, psi_rad=psi_rad)
+        self.x[st.FUEL] = fuel_kg
+        fsm = self._fsm
+        moved = (x_m, y_m) != (fsm.x, fsm.y)
+        self.replace_fsm(fsm._replace(x=x_m, y=y_m, psi=wrap_pi(psi_rad), rejoin=fsm.rejoin or moved))
+
+    @property
+    def rows(self) -> int:
+        """Ticks the log table has room for; the run stops at the last one (the time limit)."""
+        return len(self._table)
+
+    def grow(self, rows: int) -> None:
+        """Room for ``rows`` ticks in all: the log table, the wind and the fault series lengthened.
+        Each series is drawn afresh from the same seed for the longer time, so its first rows are
+        the ones flown so far, bit for bit; the time limit moves to the new last tick."""
+        arrays = list(self._arrays)
+        old = len(self._table)
+        if rows <= old:
+            return
+        settings, ts = self._settings, self.ts
+        limit = (rows - 1) * ts
+        wind = wind_series(TurningWind(speed_mps=settings.wind_mps), limit, ts, settings.seed).ned_mps[:rows]
+        gusts = flt.disturbance(settings.faults, rows, ts, settings.seed)
+        if gusts is not None:
+            wind = wind + gusts
+        self._wind = np.ascontiguousarray(wind, dtype=np.float64)
+        table = np.concatenate([self._table, empty_table(rows - old)])
+        self._table = table
+        if self._estimator is not None:
+            estimate = self._estimator.table
+            more = np.full((rows - old, estimate.shape[1]), np.nan)
+            self._estimator.table = np.concatenate([estimate, more])
+        arrays[5], arrays[10], arrays[23] = table, self._wind, rows
+        arrays[14] = flt.sensing(settings.faults, rows, settings.seed, ts)
+        arrays[15] = manual_switch(settings, rows, ts).tolist()
+        self._arrays = tuple(arrays)
+        self._limit = limit
+
     def _stop(self, end: EndReason, detail: str, n: int) -> None:
         self._end, self.detail, self._n = end, detail, n
 
@@ -518,6 +613,9 @@ class Simulation:
          config, health_state, estimator, sensor_errors, m_a_at, p, p_lost, k_lost, fused, offset, omega_nom,
          health, rows, x, ap, ts) = self._arrays
         k, out, flags = self.k, self._out, self._flags
+        external = self.external
+        if external is not None:
+            out = external
         xs = x.tolist()
         if flags & NOT_FINITE:
             bad = [st.STATE_NAMES[j] for j, value in enumerate(xs) if not math.isfinite(value)]
@@ -538,6 +636,8 @@ class Simulation:
             self._sticks_man = pilot_sticks(self._pilot, k * ts)
         elif self._sticks_man is None:
             self._sticks_man = ap.applied()  # the pilot takes over holding the sticks where they were
+        if self.sticks is not None:
+            m_a, self._sticks_man = 0, self.sticks
         timing = self.control_us
         if timing is not None:
             c0 = time.thread_time_ns()
@@ -573,7 +673,9 @@ class Simulation:
             flags = _record_and_advance(table, reference, run, ap_out, x, controls, wind, plant_params)
         self._flags = flags
         self.k = k + 1
-        if m0 == END_MODE and out.vx == 0.0 and out.vy == 0.0 and vz_fsm == 0.0:
+        if m0 == END_MODE and out.vx == 0.0 and out.vy == 0.0 and vz_fsm == 0.0 and (
+            not self.open_ended or contact == 1
+        ):
             self._stop(EndReason.END, f"End reached at t = {k * ts:.2f} s", k + 1)
             return False
         if flags & OUTSIDE_ENVELOPE:
@@ -588,9 +690,9 @@ class Simulation:
             if safe_landing:
                 self._safe_landing_t = k * ts
         report = _new(VehicleReport, (
-            m_a, xc[_X], xc[_Y], xc[_Z] + offset, ap.v_n, ap.v_e, ap.v_d, xc[_PSI],
+            m_a if external is None else 0, xc[_X], xc[_Y], xc[_Z] + offset, ap.v_n, ap.v_e, ap.v_d, xc[_PSI],
             xc[_OMEGA] / omega_nom, contact == 1, height_agl, safe_landing,
-            health_state.cannot_hold,
+            health_state.cannot_hold, self.launch,
         ))
         if timing is not None:
             c2 = time.thread_time_ns()
