@@ -100,6 +100,8 @@ class _Task(StrEnum):
     MISSION = "mission"
     TAKEOFF = "takeoff"
     RTL = "rtl"
+    NONE = "none"
+    """The vehicle's own plan is done (a takeoff that reached its height)."""
 
 
 class LiveVehicle:
@@ -349,10 +351,11 @@ class LiveVehicle:
         if sim.safe_landing and sim.safe_landing != self._landing and self._hold is not None:
             self._release()  # the health monitor's safe landing overrides a hold
         fsm = sim.fsm
-        if not sim.ended and self._hold is None and self._pilot_mode is None:
-            topped = self._task is _Task.TAKEOFF and fsm.mode is Mode.HOVER
-            if topped or (fsm.mode is Mode.END and not self._on_ground()):
-                self._start_hold()
+        # A takeoff's plan ends in a hover at its top: held there until another command. End in the
+        # air (a mission whose last waypoint has speed) holds its stopped reference by itself.
+        if self._task is _Task.TAKEOFF and fsm.mode is Mode.HOVER and self._hold is None:
+            self._start_hold()
+            self._task = _Task.NONE
         if sim.ended:
             self._end_flight(sim)
 
@@ -639,7 +642,7 @@ class LiveVehicle:
         """In the air with ``task``'s plan, not held by a command or a pilot."""
         return (
             self._sim is not None and not self._on_ground() and self._task is task
-            and self._hold is None and self._pilot_mode is None
+            and self._hold is None and self._pilot_mode is None and self._sim.fsm.mode is not Mode.END
         )
 
     def _mission_settings(self) -> Settings:

@@ -599,6 +599,8 @@ class Simulation:
         arrays[5], arrays[10], arrays[23] = table, self._wind, rows
         arrays[14] = flt.sensing(settings.faults, rows, settings.seed, ts)
         arrays[15] = manual_switch(settings, rows, ts).tolist()
+        if settings.faults.power_loss is None:
+            arrays[18] = rows  # the tick from which the plant runs without power: never
         self._arrays = tuple(arrays)
         self._limit = limit
 

@@ -1,0 +1,293 @@
+"""The live vehicle: the same flight as fly, each command's effect on the state, events, refusals."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as hs
+
+from smoothflight.formats import load_mission
+from smoothflight.fsm import Mode
+from smoothflight.mission import Waypoint, make_mission
+from smoothflight.sim.live import (
+    MANUAL_AUTHORITY,
+    STICK_TIMEOUT_S,
+    FlightMode,
+    LandedState,
+    LiveVehicle,
+    Refused,
+)
+from smoothflight.sim.live_reference import POSCTL_SPEED_MPS
+from smoothflight.sim.log import INDEX
+from smoothflight.sim.loop import EndReason, SimSettings, fly
+from smoothflight.trajectory.feasibility import flyable_plan
+from tests.sim.flights import EXAMPLES
+
+BRAKE_MPS2 = SimSettings().fsm.brake_decel_mps2
+
+
+def _run(vehicle: LiveVehicle, seconds: float, until=None) -> bool:
+    """Step up to ``seconds``; True as soon as ``until(vehicle)`` holds."""
+    for _ in range(round(seconds / vehicle.ts)):
+        vehicle.step()
+        if until is not None and until(vehicle):
+            return True
+    return False
+
+
+def _airborne(alt_m: float = 5.0) -> LiveVehicle:
+    """A vehicle that has taken off with no mission and holds at ``alt_m``."""
+    vehicle = LiveVehicle(SimSettings())
+    vehicle.takeoff(alt_m)
+    assert _run(vehicle, 40.0, lambda v: v.flight_mode is FlightMode.LOITER)
+    _run(vehicle, 3.0)
+    return vehicle
+
+
+def _short_mission():
+    """Up 5 m, 16 m north through a waypoint at 2 m/s, land."""
+    waypoints = (
+        Waypoint(0.0, 0.0, 0.0, 0.0), Waypoint(0.0, 0.0, 5.0, 0.0, hover=1.0), Waypoint(8.0, 0.0, 5.0, 2.0),
+        Waypoint(16.0, 0.0, 5.0, 0.0), Waypoint(16.0, 0.0, 0.0, 0.0),
+    )
+    return make_mission("short", waypoints, source="short")
+
+
+@pytest.mark.parametrize("name", ["hover", "line-1"])
+def test_arm_and_start_at_boot_fly_the_fly_log_bit_for_bit(name):
+    mission = load_mission(EXAMPLES / f"{name}.yaml")
+    reference = fly(flyable_plan(mission), SimSettings())
+    vehicle = LiveVehicle(SimSettings(), mission)
+    vehicle.arm()
+    vehicle.start_mission()
+    rows = len(reference.log.data)
+    _run(vehicle, rows * vehicle.ts)
+    log = vehicle.flights()[-1].log
+    assert np.array_equal(log.data[:rows], reference.log.data)
+    if reference.log["contact"][-1] == 1:  # hover.yaml lands: the vehicle disarms with the log's end
+        assert len(log.data) == rows
+        assert not vehicle.armed or vehicle.lost
+
+
+def test_a_mission_ending_in_the_air_holds_there_and_the_log_grows_past_its_time_limit():
+    mission = load_mission(EXAMPLES / "line-1.yaml")
+    vehicle = LiveVehicle(SimSettings(), mission)
+    vehicle.start_mission()
+    limit = flyable_plan(mission).total_time_s + 60.0
+    assert _run(vehicle, limit, lambda v: v.flight_mode is FlightMode.LOITER)
+    _run(vehicle, 120.0)
+    assert vehicle.armed and vehicle.flight_mode is FlightMode.LOITER
+    x, y, z = vehicle.position_ned_m
+    assert math.hypot(x - 100.0, y) < 3.0 and abs(z + 10.0) < 0.3
+
+
+def test_arming_alone_waits_on_the_ground_at_rotor_speed_behind_the_launch_gate():
+    vehicle = LiveVehicle(SimSettings(), _short_mission())
+    vehicle.arm()
+    _run(vehicle, 30.0)
+    assert vehicle.fsm_mode is Mode.RUNUP and vehicle.flight_mode is FlightMode.READY
+    assert vehicle.landed_state is LandedState.ON_GROUND
+    assert vehicle.position_ned_m[2] == pytest.approx(0.0, abs=1e-3)
+    assert vehicle.rotor_speed_rad_s == pytest.approx(167.0, rel=0.03)
+    vehicle.start_mission()
+    assert _run(vehicle, 5.0, lambda v: v.fsm_mode is Mode.TAKEOFF)
+
+
+def test_takeoff_climbs_here_and_hovers_at_the_altitude():
+    vehicle = _airborne(5.0)
+    _run(vehicle, 5.0)
+    x, y, z = vehicle.position_ned_m
+    assert -z == pytest.approx(5.0, abs=0.2)
+    assert math.hypot(x, y) < 0.2
+    events = vehicle.events()
+    assert "Takeoff → Hover at 5.0 m" in [e.text for e in events if e.kind == "transition"]
+
+
+def _posctl_forward(vehicle: LiveVehicle, seconds: float) -> None:
+    vehicle.pilot(FlightMode.POSCTL)
+    for _ in range(round(seconds / vehicle.ts)):
+        vehicle.sticks(1.0, 0.0, 0.5, 0.0)
+        vehicle.step()
+
+
+def test_posctl_full_forward_stick_flies_north_at_the_commanded_speed():
+    vehicle = _airborne()
+    _posctl_forward(vehicle, 12.0)
+    vn, ve, vd = vehicle.velocity_ned_mps
+    assert vn == pytest.approx(POSCTL_SPEED_MPS, abs=0.3)
+    assert abs(ve) < 0.3 and abs(vd) < 0.3
+    assert vehicle.flight_mode is FlightMode.POSCTL
+
+
+def test_hold_brakes_the_reference_to_a_stop_v2_over_2a_ahead_and_the_vehicle_stops_there():
+    vehicle = _airborne()
+    armed = next(e.t_s for e in vehicle.events() if e.text == "armed")
+    _posctl_forward(vehicle, 8.0)
+    k = round((vehicle.time_s - armed) / vehicle.ts)  # the log row of the next tick
+    vehicle.hold()
+    _run(vehicle, 12.0)
+    assert vehicle.flight_mode is FlightMode.LOITER
+    log = vehicle.flights()[-1].log.data
+    row, before = log[k], log[k - 1]  # the first tick flown on the hold, the last on POSCTL
+    v0 = np.array([before[INDEX["vx_fsm"]], before[INDEX["vy_fsm"]]])
+    p0 = np.array([before[INDEX["x_fsm"]], before[INDEX["y_fsm"]]])
+    speed = float(np.linalg.norm(v0))
+    stop = p0 + v0 / speed * speed**2 / (2.0 * BRAKE_MPS2)
+    assert row[INDEX["m_a"]] == 1
+    final = log[-1]
+    assert math.dist(stop, (final[INDEX["x_fsm"]], final[INDEX["y_fsm"]])) < 0.05
+    assert math.dist(stop, (final[INDEX["x"]], final[INDEX["y"]])) < 0.5
+
+
+def test_land_descends_at_the_hold_point_and_disarms_on_the_ground():
+    vehicle = _airborne()
+    _posctl_forward(vehicle, 4.0)
+    vehicle.hold()
+    _run(vehicle, 10.0)
+    here = vehicle.position_ned_m
+    vehicle.land()
+    assert vehicle.flight_mode is FlightMode.LAND
+    assert _run(vehicle, 60.0, lambda v: not v.armed)
+    x, y, z = vehicle.position_ned_m
+    assert math.dist((x, y), here[:2]) < 0.5 and z == pytest.approx(0.0, abs=0.01)
+    kinds = [e.kind for e in vehicle.events()]
+    assert kinds[-2:] == ["landed", "disarmed"]
+    assert vehicle.landed_state is LandedState.ON_GROUND and not vehicle.lost
+
+
+def test_return_to_launch_lands_at_home():
+    vehicle = _airborne()
+    _posctl_forward(vehicle, 6.0)
+    vehicle.return_to_launch()
+    assert vehicle.flight_mode is FlightMode.RTL
+    assert _run(vehicle, 150.0, lambda v: not v.armed)
+    x, y, z = vehicle.position_ned_m
+    assert math.hypot(x, y) < 0.5 and z == pytest.approx(0.0, abs=0.01)
+
+
+def test_hold_then_resume_reaches_the_remaining_waypoints_and_reports_each():
+    vehicle = LiveVehicle(SimSettings(), _short_mission())
+    vehicle.start_mission()
+    assert _run(vehicle, 60.0, lambda v: v.fsm_mode is Mode.WP_FOLLOW)
+    _run(vehicle, 3.0)
+    vehicle.hold()
+    _run(vehicle, 4.0)
+    assert vehicle.flight_mode is FlightMode.LOITER
+    vehicle.start_mission()
+    assert _run(vehicle, 120.0, lambda v: not v.armed)
+    events = vehicle.events()
+    reached = [e.waypoint for e in events if e.kind == "reached"]
+    assert reached == [1, 2, 3, 4]
+    assert "reached WP 2" in [e.text for e in events]
+    assert [e.kind for e in events].count("completed") == 1
+    x, y, _ = vehicle.position_ned_m
+    assert math.hypot(x - 16.0, y) < 0.5
+
+
+def test_manual_sticks_move_delta_around_the_takeover_sticks_and_silence_holds():
+    vehicle = _airborne()
+    vehicle.step()
+    vehicle.pilot(FlightMode.MANUAL)
+    trim = vehicle.controls
+    vehicle.sticks(0.5, -0.25, 0.75, 0.5)
+    vehicle.step()
+    delta = vehicle.controls
+    k = MANUAL_AUTHORITY
+    assert delta.lon == pytest.approx(trim.lon - 0.5 * k)
+    assert delta.lat == pytest.approx(trim.lat - 0.25 * k)
+    assert delta.col == pytest.approx(trim.col + 0.5 * k)
+    assert delta.ped == pytest.approx(trim.ped + 0.5 * k)
+    assert vehicle.flight_mode is FlightMode.MANUAL
+    vehicle.sticks(0.0, 0.0, 0.5, 0.0)
+    _run(vehicle, STICK_TIMEOUT_S - 0.1)
+    assert vehicle.flight_mode is FlightMode.MANUAL
+    _run(vehicle, 0.2)
+    assert vehicle.flight_mode is FlightMode.LOITER
+    _run(vehicle, 8.0)
+    assert all(math.isfinite(value) for value in vehicle.position_ned_m)
+
+
+def test_set_speed_replans_the_legs_not_flown_or_refuses_with_the_planner_s_reason():
+    vehicle = LiveVehicle(SimSettings(), _short_mission())
+    vehicle.set_speed(3.0)
+    assert vehicle.plan is not None and vehicle.plan.mission.waypoints[2].v == 3.0
+    assert vehicle.mission is not None and vehicle.mission.waypoints[2].v == 2.0  # the user's mission kept
+    with pytest.raises(Refused, match="above the maximum"):
+        vehicle.set_speed(50.0)
+    assert vehicle.plan.mission.waypoints[2].v == 3.0
+
+
+def test_refusals_say_why():
+    vehicle = LiveVehicle(SimSettings())
+    with pytest.raises(Refused, match="no mission"):
+        vehicle.start_mission()
+    with pytest.raises(Refused, match="on the ground"):
+        vehicle.arm() or vehicle.hold()
+    with pytest.raises(Refused, match="sticks: z"):
+        vehicle.sticks(0.0, 0.0, 1.5, 0.0)
+    with pytest.raises(Refused, match="takeoff altitude"):
+        vehicle.takeoff(-1.0)
+    vehicle = _airborne()
+    with pytest.raises(Refused, match="already flying"):
+        vehicle.takeoff()
+    with pytest.raises(Refused, match="needs force"):
+        vehicle.disarm()
+    vehicle.set_mission(_short_mission())  # holding: accepted
+    vehicle.start_mission()
+    with pytest.raises(Refused, match="being flown"):
+        vehicle.set_mission(_short_mission())
+    with pytest.raises(Refused, match="waypoints 0 to 4"):
+        vehicle.set_current(9)
+    vehicle.disarm(force=True)
+    assert vehicle.lost and not vehicle.armed
+    with pytest.raises(Refused, match="lost"):
+        vehicle.arm()
+    assert vehicle.flights()[-1].end is EndReason.INTERRUPTED
+
+
+def test_the_boot_clock_runs_disarmed_and_event_times_are_boot_times():
+    vehicle = LiveVehicle(SimSettings(), _short_mission())
+    _run(vehicle, 3.0)
+    assert vehicle.time_s == pytest.approx(3.0) and not vehicle.armed
+    vehicle.start_mission()
+    assert _run(vehicle, 10.0, lambda v: v.fsm_mode is Mode.RUNUP)
+    runup = [e for e in vehicle.events() if e.text == "Ground → Runup"]
+    assert runup and runup[0].t_s == pytest.approx(3.0 + SimSettings().fsm.ground_time_s + 0.02)
+
+
+_COMMANDS = ("arm", "disarm", "start_mission", "takeoff", "land", "return_to_launch", "hold", "manual",
+             "posctl", "sticks", "set_speed", "set_current", "force")
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(hs.lists(hs.tuples(hs.sampled_from(_COMMANDS), hs.floats(-2.0, 2.0), hs.integers(0, 400)),
+                min_size=1, max_size=8))
+def test_random_commands_raise_only_refused_and_keep_the_state_finite(sequence):
+    vehicle = LiveVehicle(SimSettings(), _short_mission())
+    for command, value, ticks in sequence:
+        try:
+            if command == "manual":
+                vehicle.pilot(FlightMode.MANUAL)
+            elif command == "posctl":
+                vehicle.pilot(FlightMode.POSCTL)
+            elif command == "sticks":
+                vehicle.sticks(value, -value, abs(value) / 2.0, value / 2.0)
+            elif command == "set_speed":
+                vehicle.set_speed(abs(value) * 3.0)
+            elif command == "set_current":
+                vehicle.set_current(int(abs(value) * 3))
+            elif command == "force":
+                vehicle.disarm(force=True)
+            elif command == "takeoff":
+                vehicle.takeoff(2.0 + abs(value))
+            else:
+                getattr(vehicle, command)()
+        except Refused as refused:
+            assert str(refused) and "\n" not in str(refused)
+        for _ in range(ticks):
+            vehicle.step()
+        state = (*vehicle.position_ned_m, *vehicle.velocity_ned_mps, *vehicle.attitude_rad)
+        assert vehicle.lost or all(math.isfinite(value) for value in state)
