@@ -12,6 +12,7 @@ from hypothesis import strategies as hs
 from smoothflight.formats import load_mission
 from smoothflight.fsm import Mode
 from smoothflight.mission import Waypoint, make_mission
+from smoothflight.sim.estimator import EstimatorSettings
 from smoothflight.sim.live import (
     MANUAL_AUTHORITY,
     STICK_TIMEOUT_S,
@@ -22,7 +23,7 @@ from smoothflight.sim.live import (
 )
 from smoothflight.sim.live_reference import POSCTL_SPEED_MPS
 from smoothflight.sim.log import INDEX
-from smoothflight.sim.loop import EndReason, SimSettings, fly
+from smoothflight.sim.loop import EndReason, Envelope, SimSettings, fly
 from smoothflight.trajectory.feasibility import flyable_plan
 from tests.sim.flights import EXAMPLES
 
@@ -210,6 +211,79 @@ def test_manual_sticks_move_delta_around_the_takeover_sticks_and_silence_holds()
     assert all(math.isfinite(value) for value in vehicle.position_ned_m)
 
 
+def test_a_forward_manual_stick_pitches_the_nose_down_and_flies_north():
+    vehicle = _airborne()
+    vehicle.pilot(FlightMode.MANUAL)
+    for _ in range(round(1.5 / vehicle.ts)):
+        vehicle.sticks(0.3, 0.0, 0.5, 0.0)
+        vehicle.step()
+    assert vehicle.attitude_rad[1] < -0.05 and vehicle.velocity_ned_mps[0] > 0.5
+
+
+def test_a_flight_outside_the_envelope_is_lost_and_the_vehicle_refuses_to_arm():
+    vehicle = LiveVehicle(SimSettings(envelope=Envelope(max_tilt_rad=math.radians(15.0))))
+    vehicle.takeoff(5.0)
+    assert _run(vehicle, 40.0, lambda v: v.flight_mode is FlightMode.LOITER)
+    vehicle.pilot(FlightMode.MANUAL)
+    for _ in range(round(10.0 / vehicle.ts)):
+        vehicle.sticks(0.0, 1.0, 0.5, 0.0)
+        vehicle.step()
+        if vehicle.lost:
+            break
+    assert "attitude outside the envelope" in vehicle.lost
+    assert not vehicle.armed and vehicle.landed_state is LandedState.UNDEFINED
+    assert "lost" in [e.kind for e in vehicle.events()]
+    assert vehicle.flights()[-1].end is EndReason.ATTITUDE
+    with pytest.raises(Refused, match="lost"):
+        vehicle.arm()
+
+
+def test_set_current_in_flight_flies_from_here_to_that_waypoint():
+    vehicle = LiveVehicle(SimSettings(), _short_mission())
+    vehicle.start_mission()
+    assert _run(vehicle, 60.0, lambda v: v.fsm_mode is Mode.WP_FOLLOW)
+    vehicle.set_current(3)
+    assert vehicle.current_waypoint == 3
+    assert _run(vehicle, 120.0, lambda v: not v.armed)
+    reached = [e.waypoint for e in vehicle.events() if e.kind == "reached"]
+    assert reached == [1, 3, 4]
+
+
+def test_set_speed_in_flight_flies_the_rest_faster_on_the_same_path():
+    times = []
+    for speed in (None, 3.0):
+        vehicle = LiveVehicle(SimSettings(), _short_mission())
+        vehicle.start_mission()
+        assert _run(vehicle, 60.0, lambda v: v.fsm_mode is Mode.WP_FOLLOW)
+        if speed is not None:
+            vehicle.set_speed(speed)
+        assert _run(vehicle, 120.0, lambda v: not v.armed)
+        times.append(vehicle.time_s)
+        x, y, _ = vehicle.position_ned_m
+        assert math.hypot(x - 16.0, y) < 0.5
+    assert times[1] < times[0]
+
+
+def test_a_mission_uploaded_while_holding_is_flown_from_the_hover_point():
+    vehicle = _airborne()
+    vehicle.set_mission(_short_mission())
+    vehicle.start_mission()
+    assert vehicle.flight_mode is FlightMode.MISSION
+    assert _run(vehicle, 120.0, lambda v: not v.armed)
+    reached = [e.waypoint for e in vehicle.events() if e.kind == "reached"]
+    assert reached == [2, 3, 4]  # in the air the takeoff is not flown again
+
+
+def test_on_the_ekf_the_vehicle_reports_its_estimate():
+    vehicle = LiveVehicle(SimSettings(estimator=EstimatorSettings(kind="ekf")), _short_mission())
+    assert vehicle.estimate_ned_m is None
+    vehicle.start_mission()
+    assert _run(vehicle, 60.0, lambda v: v.fsm_mode is Mode.WP_FOLLOW)
+    estimate = vehicle.estimate_ned_m
+    assert estimate is not None
+    assert math.dist(estimate, vehicle.position_ned_m) < 0.5
+
+
 def test_set_speed_replans_the_legs_not_flown_or_refuses_with_the_planner_s_reason():
     vehicle = LiveVehicle(SimSettings(), _short_mission())
     vehicle.set_speed(3.0)
@@ -262,7 +336,7 @@ _COMMANDS = ("arm", "disarm", "start_mission", "takeoff", "land", "return_to_lau
              "posctl", "sticks", "set_speed", "set_current", "force")
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(hs.lists(hs.tuples(hs.sampled_from(_COMMANDS), hs.floats(-2.0, 2.0), hs.integers(0, 400)),
                 min_size=1, max_size=8))
 def test_random_commands_raise_only_refused_and_keep_the_state_finite(sequence):

@@ -49,6 +49,11 @@ STICK_TIMEOUT_S = 1.0
 MANUAL_AUTHORITY = 0.1
 """δ change at full stick in MANUAL, each axis, around the sticks applied at the takeover (the
 X-Cell's trim δ_lon is ≈ 0; a tenth of the travel tilts it by several degrees)."""
+LANDED_S = 2.0
+"""Skids on the ground this long under a pilot or a hold is a landing: the vehicle disarms (PX4's
+COM_DISARM_LAND). The FSM's own landings end in End and disarm at once."""
+ON_SKIDS_M, ON_SKIDS_MPS = 0.05, 0.3
+"""The landing detector's skid height and speed (ground contact holds them far lower)."""
 MAX_TAKEOFF_ALT_M = 100.0
 """Highest takeoff or return altitude a command may ask for (m)."""
 _GROUND_MODES = frozenset({Mode.OFF, Mode.GROUND, Mode.RUNUP})
@@ -139,6 +144,7 @@ class LiveVehicle:
         self._stick_tick = 0
         self._trim: Sticks | None = None
         self._landing = ""
+        self._skid_ticks = 0
         self.lost = ""
         self.takeoff_alt_m = takeoff_alt_m
         self.return_alt_m = 10.0
@@ -276,7 +282,7 @@ class LiveVehicle:
             return LandedState.TAKEOFF
         if mode in (Mode.WP_LAND, Mode.DESCENT):
             return LandedState.LANDING
-        return LandedState.IN_AIR
+        return LandedState.ON_GROUND if self._on_skids() else LandedState.IN_AIR
 
     @property
     def flight_mode(self) -> FlightMode:
@@ -358,6 +364,12 @@ class LiveVehicle:
             self._task = _Task.NONE
         if sim.ended:
             self._end_flight(sim)
+            return
+        commanded = self._hold is not None or self._pilot_mode is not None
+        self._skid_ticks = self._skid_ticks + 1 if commanded and self._on_skids() else 0
+        if self._skid_ticks * self.ts >= LANDED_S - 1e-9:
+            self._emit("landed", "landed")
+            self._disarm_landed(sim, "disarmed after landing")
 
     def _drain_fsm(self, sim: Simulation) -> None:
         fsm = sim.fsm
@@ -383,11 +395,7 @@ class LiveVehicle:
         self._sim = None
         self._reset_commands()
         if flight.end is EndReason.END:
-            x = sim.x
-            fuel = float(x[st.FUEL])
-            self._rest = st.ground_state(self._p, float(x[st.X]), float(x[st.Y]), psi_rad=float(x[st.PSI]))
-            self._rest[st.FUEL] = fuel
-            self._flown = True
+            self._rest_at(sim.x)
             self._emit("landed", "landed")
             self._emit("disarmed", "disarmed after landing")
         else:
@@ -465,18 +473,13 @@ class LiveVehicle:
         on_ground = self._on_ground()
         if not on_ground and not force:
             raise Refused("in the air: disarming needs force")
-        flight = sim.finish()
-        self._flights.append(flight)
-        self._sim = None
-        self._reset_commands()
-        x = sim.x
         if on_ground:
-            self._rest = st.ground_state(self._p, float(x[st.X]), float(x[st.Y]), psi_rad=float(x[st.PSI]))
-            self._rest[st.FUEL] = x[st.FUEL]
-            self._flown = True
-            self._emit("disarmed", "disarmed")
+            self._disarm_landed(sim, "disarmed")
         else:
-            self._rest = x.copy()
+            self._flights.append(sim.finish())
+            self._sim = None
+            self._reset_commands()
+            self._rest = sim.x.copy()
             self.lost = "disarmed in the air (forced)"
             self._emit("disarmed", "disarmed in the air (forced)")
             self._emit("lost", "flight lost: disarmed in the air")
@@ -592,6 +595,27 @@ class LiveVehicle:
 
     # ------------------------------------------------------------------ helpers
 
+    def _rest_at(self, x: np.ndarray) -> None:
+        """The vehicle rests where ``x`` stands, with its heading and fuel."""
+        self._rest = st.ground_state(self._p, float(x[st.X]), float(x[st.Y]), psi_rad=float(x[st.PSI]))
+        self._rest[st.FUEL] = x[st.FUEL]
+        self._flown = True
+
+    def _disarm_landed(self, sim: Simulation, text: str) -> None:
+        flight = sim.finish()
+        self._flights.append(flight)
+        if flight.hard_touchdown:
+            self._notice(flight.hard_touchdown)
+        self._sim = None
+        self._reset_commands()
+        self._rest_at(sim.x)
+        self._emit("disarmed", text)
+
+    def _on_skids(self) -> bool:
+        """The skids within ``ON_SKIDS_M`` of the ground, slower than ``ON_SKIDS_MPS``."""
+        speed = math.hypot(*self.velocity_ned_mps)
+        return -self.position_ned_m[2] < ON_SKIDS_M and speed < ON_SKIDS_MPS
+
     def _emit(self, kind: str, text: str, t_s: float | None = None, waypoint: int = -1) -> None:
         self._events.append(LiveEvent(self.time_s if t_s is None else t_s, kind, text, waypoint))
 
@@ -600,6 +624,7 @@ class LiveVehicle:
 
     def _reset_commands(self) -> None:
         self._hold, self._pilot_mode, self._trim, self._landing = None, None, None, ""
+        self._skid_ticks = 0
 
     def _need_mission(self) -> Mission:
         if self._mission is None:
