@@ -19,22 +19,27 @@ The vehicle's own plans (takeoff, return) are in sim/live_plans.py. The design i
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from enum import IntEnum, StrEnum
+from enum import StrEnum
 
 import numpy as np
 
 from smoothflight.control.autopilot import AutopilotConfig
 from smoothflight.control.manual import STICK_LIMIT, Sticks
-from smoothflight.envelope import max_velocity_jump_mps
 from smoothflight.errors import SmoothflightError
-from smoothflight.fsm import Event, FsmState, Mode
-from smoothflight.fsm.curve import speed
+from smoothflight.fsm import Mode
 from smoothflight.fsm.heading import initial_heading
-from smoothflight.fsm.state import make_machine
 from smoothflight.mission import Mission, Settings
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
+from smoothflight.sim.live_events import (
+    FlightMode,
+    LandedState,
+    LiveEvent,
+    Refused,
+    reached_waypoint,
+    transition_text,
+)
+from smoothflight.sim.live_fsm import hover_here, logged, on_plan, redirected, speeds_swapped
 from smoothflight.sim.live_plans import return_plan, speed_plan, takeoff_plan
 from smoothflight.sim.live_reference import Reference, brake_step, outputs, posctl_step
 from smoothflight.sim.loop import EndReason, Flight, SimSettings, Simulation
@@ -57,46 +62,6 @@ ON_SKIDS_M, ON_SKIDS_MPS = 0.05, 0.3
 MAX_TAKEOFF_ALT_M = 100.0
 """Highest takeoff or return altitude a command may ask for (m)."""
 _GROUND_MODES = frozenset({Mode.OFF, Mode.GROUND, Mode.RUNUP})
-
-
-class FlightMode(StrEnum):
-    """What a ground station shows (PX4's names); the link maps it to PX4's custom_mode."""
-
-    READY = "AUTO.READY"
-    TAKEOFF = "AUTO.TAKEOFF"
-    MISSION = "AUTO.MISSION"
-    LOITER = "AUTO.LOITER"
-    LAND = "AUTO.LAND"
-    RTL = "AUTO.RTL"
-    MANUAL = "MANUAL"
-    POSCTL = "POSCTL"
-
-
-class LandedState(IntEnum):
-    """MAV_LANDED_STATE."""
-
-    UNDEFINED = 0
-    ON_GROUND = 1
-    IN_AIR = 2
-    TAKEOFF = 3
-    LANDING = 4
-
-
-class Refused(SmoothflightError):
-    """A command known but not allowed now; ``str(error)`` is the one-line reason."""
-
-
-@dataclass(frozen=True)
-class LiveEvent:
-    """Something a ground station is told: an FSM transition, a waypoint reached, a landing."""
-
-    t_s: float
-    """Boot time (simulated) of the event."""
-    kind: str
-    """"transition" | "reached" | "completed" | "landed" | "disarmed" | "lost" | "notice"."""
-    text: str
-    waypoint: int = -1
-    """For "reached": the mission waypoint's index (0 = the ground start)."""
 
 
 class _Task(StrEnum):
@@ -377,13 +342,10 @@ class LiveVehicle:
         self._seen = len(fsm.events)
         t0 = self._arm_tick * self.ts
         for event in new:
-            text = f"{event.source.label} → {event.target.label}"
-            if event.target is Mode.HOVER:
-                text += f" at {-fsm.z:.1f} m"
-            self._emit("transition", text, t0 + event.t_s)
+            self._emit("transition", transition_text(event, -fsm.z), t0 + event.t_s)
             if self._task is not _Task.MISSION or fsm.machine.plan is not self._plan or sim.safe_landing:
                 continue
-            waypoint = _reached(event, fsm.machine.plan.mission)
+            waypoint = reached_waypoint(event, fsm.machine.plan.mission)
             if waypoint >= 0:
                 self._emit("reached", f"reached WP {waypoint}", t0 + event.t_s, waypoint)
             if event.target is Mode.END and (waypoint >= 0 or event.source is Mode.HOVER):
@@ -417,7 +379,7 @@ class LiveVehicle:
             first = mission.waypoints[0]
             self._rest = st.ground_state(self._p, first.x, first.y, psi_rad=initial_heading(plan))
         elif self._on_launch_pad() and self._task is _Task.MISSION:
-            self._replace_machine(plan)
+            self._on_plan(plan)
 
     def clear_mission(self) -> None:
         if self._flying(_Task.MISSION):
@@ -493,7 +455,7 @@ class LiveVehicle:
         sim = self._need_sim()
         if self._on_launch_pad():
             if sim.fsm.machine.plan is not plan:
-                self._replace_machine(plan)
+                self._on_plan(plan)
             self._task, sim.launch = _Task.MISSION, True
             return
         if self._on_ground():
@@ -517,7 +479,7 @@ class LiveVehicle:
             self.arm()
         sim = self._need_sim()
         x, y = sim.fsm.x, sim.fsm.y
-        self._replace_machine(takeoff_plan(x, y, alt, self._mission_settings(), self._options))
+        self._on_plan(takeoff_plan(x, y, alt, self._mission_settings(), self._options))
         self._task, sim.launch = _Task.TAKEOFF, True
 
     def land(self) -> None:
@@ -528,7 +490,9 @@ class LiveVehicle:
         self._release()
         fsm = sim.fsm
         if fsm.mode is not Mode.HOVER or fsm.aborted or fsm.rejoin:
-            self._replace(sim, fsm._replace(mode=Mode.HOVER, ticks=1, rejoin=False, aborted=False), "land")
+            sim.replace_fsm(logged(fsm, hover_here(fsm), "land"))
+        if self._task is _Task.RTL:
+            self._task = _Task.NONE
         self._landing = "land commanded"
         sim.command_landing(self._landing)
 
@@ -562,9 +526,9 @@ class LiveVehicle:
         except SmoothflightError as error:
             raise Refused(f"speed {v_mps:g} m/s: {error}") from None
         if flying and sim is not None:
-            self._swap_speeds(sim, plan, v_mps)
+            sim.replace_fsm(speeds_swapped(sim.fsm, plan, self._settings.fsm, v_mps))
         elif self._on_launch_pad() and self._task is _Task.MISSION:
-            self._replace_machine(plan)
+            self._on_plan(plan)
         self._plan = plan
 
     def pilot(self, mode: FlightMode) -> None:
@@ -682,6 +646,17 @@ class LiveVehicle:
                 sim.command_landing("")
         self._reset_commands()
 
+    def _on_plan(self, plan: Plan) -> None:
+        """On the launch pad: the FSM's plan replaced before the takeoff."""
+        sim = self._need_sim()
+        sim.replace_fsm(on_plan(sim.fsm, plan, self._settings.fsm))
+
+    def _redirect(self, sim: Simulation, plan: Plan, i: int, reason: str) -> None:
+        """From the reference in force: Hover, braking, then rejoin ``plan`` towards waypoint i + 1."""
+        reference = _reference(sim)
+        self._release()
+        sim.replace_fsm(logged(sim.fsm, redirected(sim.fsm, plan, self._settings.fsm, reference, i), reason))
+
     def _start_hold(self) -> None:
         sim = self._need_sim()
         posctl = self._pilot_mode is FlightMode.POSCTL and self._hold is not None
@@ -690,73 +665,11 @@ class LiveVehicle:
         self._hold = reference
         self._notice(f"holding at {-reference.z:.1f} m")
 
-    def _replace(self, sim: Simulation, state: FsmState, reason: str) -> None:
-        """The FSM goes on from ``state`` (a δ_ext of the vehicle's), the transition logged."""
-        old = sim.fsm
-        event = Event(old.k * self.ts, old.mode, state.mode, reason)
-        sim.replace_fsm(state._replace(k=old.k, events=(*old.events, event)))
-
-    def _replace_machine(self, plan: Plan) -> None:
-        """On the launch pad: the FSM's plan replaced before the takeoff."""
-        sim = self._need_sim()
-        fsm = sim.fsm
-        machine = make_machine(plan, self._settings.fsm)
-        sim.replace_fsm(fsm._replace(machine=machine, curve=machine.curves[0]))
-
-    def _redirect(self, sim: Simulation, plan: Plan, i: int, reason: str) -> None:
-        """Hover at the reference in force, braking, then rejoin ``plan`` towards waypoint i + 1."""
-        reference = _reference(sim)
-        self._release()
-        fsm = sim.fsm
-        machine = fsm.machine if fsm.machine.plan is plan else make_machine(plan, self._settings.fsm)
-        state = fsm._replace(
-            machine=machine, mode=Mode.HOVER, i=i, l=0.0, ticks=1, u=0.0, v=0.0, x=reference.x, y=reference.y,
-            z=reference.z, vx=reference.vx, vy=reference.vy, vz=reference.vz, psi=reference.psi,
-            curve=machine.curves[i], rejoin=True, aborted=False, carry=0.0,
-        )
-        self._replace(sim, state, reason)
-
-    def _swap_speeds(self, sim: Simulation, plan: Plan, v_mps: float) -> None:
-        """In flight: the same path at the new speeds from this tick on, if the speed reference's
-        jump is one the autopilot follows."""
-        fsm = sim.fsm
-        old = fsm.machine
-        for a, b in zip(old.plan.segments, plan.segments, strict=True):
-            if (a.x, a.y, a.z) != (b.x, b.y, b.z):
-                raise Refused(f"speed {v_mps:g} m/s: the new speeds change the path's shape")
-        machine = make_machine(plan, self._settings.fsm)
-        curve = fsm.curve
-        if fsm.mode in (Mode.TAKEOFF, Mode.WP_FOLLOW, Mode.WP_LAND) and curve is old.curves[fsm.i]:
-            curve = machine.curves[fsm.i]
-            jump = abs(speed(curve, fsm.u) - fsm.v)
-            limit = max_velocity_jump_mps()
-            if jump > limit:
-                raise Refused(
-                    f"speed {v_mps:g} m/s: a {jump:.1f} m/s jump of the speed reference, more than the"
-                    f" {limit:.1f} m/s the autopilot follows"
-                )
-        elif fsm.mode is Mode.HOVER and not fsm.rejoin:
-            curve = machine.curves[min(fsm.i, machine.n - 1)]
-        sim.replace_fsm(fsm._replace(machine=machine, curve=curve))
-
 
 def _reference(sim: Simulation) -> Reference:
     """The reference the autopilot flies now: the external one, else the FSM's Δ."""
     out = sim.external or sim.reference
     return Reference(out.x, out.y, out.z, out.vx, out.vy, out.vz, out.psi)
-
-
-def _reached(event: Event, mission: Mission) -> int:
-    """The waypoint an FSM event says was reached or passed, else −1."""
-    for prefix in ("reached ", "passed "):
-        if event.reason.startswith(prefix):
-            label = event.reason[len(prefix):].removesuffix(", the last waypoint")
-            for k in range(len(mission.waypoints)):
-                if mission.label(k) == label:
-                    return k
-    if event.target is Mode.END and event.reason.startswith("touchdown") and mission.lands:
-        return len(mission.waypoints) - 1
-    return -1
 
 
 def _clip(value: float) -> float:
