@@ -157,6 +157,12 @@ def test_land_descends_at_the_hold_point_and_disarms_on_the_ground():
     kinds = [e.kind for e in vehicle.events()]
     assert kinds[-2:] == ["landed", "disarmed"]
     assert vehicle.landed_state is LandedState.ON_GROUND and not vehicle.lost
+    vehicle.takeoff(3.0)  # a second flight starts where the first one landed
+    assert _run(vehicle, 40.0, lambda v: v.flight_mode is FlightMode.LOITER)
+    _run(vehicle, 3.0)
+    x2, y2, z2 = vehicle.position_ned_m
+    assert math.dist((x2, y2), (x, y)) < 0.3 and -z2 == pytest.approx(3.0, abs=0.2)
+    assert len(vehicle.flights()) == 2
 
 
 def test_return_to_launch_lands_at_home():
@@ -247,6 +253,18 @@ def test_set_current_in_flight_flies_from_here_to_that_waypoint():
     assert _run(vehicle, 120.0, lambda v: not v.armed)
     reached = [e.waypoint for e in vehicle.events() if e.kind == "reached"]
     assert reached == [1, 3, 4]
+
+
+def test_a_waypoint_set_while_holding_is_where_the_mission_resumes():
+    vehicle = LiveVehicle(SimSettings(), _short_mission())
+    vehicle.start_mission()
+    assert _run(vehicle, 60.0, lambda v: v.fsm_mode is Mode.WP_FOLLOW)
+    vehicle.hold()
+    vehicle.set_current(3)
+    assert vehicle.flight_mode is FlightMode.LOITER
+    vehicle.start_mission()
+    assert _run(vehicle, 120.0, lambda v: not v.armed)
+    assert [e.waypoint for e in vehicle.events() if e.kind == "reached"] == [1, 3, 4]
 
 
 def test_set_speed_in_flight_flies_the_rest_faster_on_the_same_path():

@@ -103,6 +103,8 @@ class LiveVehicle:
         self._mission: Mission | None = None
         self._plan: Plan | None = None
         self._current = 0
+        self._resume_at: int | None = None
+        """A waypoint set while holding: the next mission start flies there."""
         self._hold: Reference | None = None
         self._pilot_mode: FlightMode | None = None
         self._stick_values = (0.0, 0.0, 0.5, 0.0)
@@ -232,7 +234,7 @@ class LiveVehicle:
         if fsm.mode is Mode.END:
             return fsm.machine.n
         if fsm.mode is Mode.HOVER and not fsm.rejoin:
-            return fsm.i + 1 if fsm.ticks * self.ts >= fsm.machine.hover_times[fsm.i] else fsm.i
+            return fsm.i  # hovering at it
         return min(fsm.i + 1, fsm.machine.n)
 
     @property
@@ -374,7 +376,7 @@ class LiveVehicle:
         if self._flying(_Task.MISSION):
             raise Refused("a mission is being flown: hold (AUTO.LOITER) before uploading another")
         plan = flyable_plan(mission, self._options)
-        self._mission, self._plan, self._current = mission, plan, 0
+        self._mission, self._plan, self._current, self._resume_at = mission, plan, 0, None
         if self._sim is None and not self._flown:
             first = mission.waypoints[0]
             self._rest = st.ground_state(self._p, first.x, first.y, psi_rad=initial_heading(plan))
@@ -384,7 +386,7 @@ class LiveVehicle:
     def clear_mission(self) -> None:
         if self._flying(_Task.MISSION):
             raise Refused("a mission is being flown: hold or land before clearing it")
-        self._mission = self._plan = None
+        self._mission = self._plan = self._resume_at = None
         self._current = 0
 
     def set_current(self, waypoint: int) -> None:
@@ -404,6 +406,8 @@ class LiveVehicle:
         self._current = waypoint
         if self._flying(_Task.MISSION):
             self._redirect(sim, self._need_plan(), waypoint - 1, f"towards WP {waypoint}")
+        else:
+            self._resume_at = waypoint
 
     def arm(self) -> None:
         """Arm: the flight starts (Off → Ground → Runup) and waits at rotor speed for a start."""
@@ -417,7 +421,7 @@ class LiveVehicle:
         if self._plan is not None:
             plan, task = self._plan, _Task.MISSION
         else:
-            plan = takeoff_plan(x, y, self.takeoff_alt_m, self._mission_settings(), self._options)
+            plan = self._takeoff_plan(x, y, self.takeoff_alt_m)
             task = _Task.TAKEOFF
         sim = Simulation(plan, self._settings, self._autopilot, self._params)
         sim.launch, sim.open_ended = False, True
@@ -463,10 +467,13 @@ class LiveVehicle:
         if self._flying(_Task.MISSION) and not self._landing:
             return
         fsm = sim.fsm
-        if self._task is _Task.MISSION and fsm.machine.plan is plan and fsm.mode is not Mode.END:
-            i = fsm.i if fsm.mode is Mode.PILOT_ASSIST else min(fsm.i, plan.n - 1)
+        if self._resume_at is not None:
+            i = self._resume_at - 1
+        elif self._task is _Task.MISSION and fsm.machine.plan is plan and fsm.mode is not Mode.END:
+            i = fsm.i  # the leg interrupted (Pilot_assist keeps Γ's i), or the waypoint held
         else:
-            i = max(self._current, 2) - 1  # in the air the takeoff is not flown again
+            i = 1  # in the air the takeoff is not flown again: towards waypoint 2
+        self._resume_at = None
         self._task = _Task.MISSION
         self._redirect(sim, plan, min(i, plan.n - 1), "mission")
 
@@ -479,7 +486,7 @@ class LiveVehicle:
             self.arm()
         sim = self._need_sim()
         x, y = sim.fsm.x, sim.fsm.y
-        self._on_plan(takeoff_plan(x, y, alt, self._mission_settings(), self._options))
+        self._on_plan(self._takeoff_plan(x, y, alt))
         self._task, sim.launch = _Task.TAKEOFF, True
 
     def land(self) -> None:
@@ -500,10 +507,13 @@ class LiveVehicle:
         """Up to ``return_alt_m`` if lower, to above home at ``cruise_speed_mps``, land there."""
         sim = self._in_air("return to launch")
         reference = sim.external or sim.reference
-        plan = return_plan(
-            (reference.x, reference.y, reference.z), self.return_alt_m, self.cruise_speed_mps,
-            self._mission_settings(), self._options,
-        )
+        try:
+            plan = return_plan(
+                (reference.x, reference.y, reference.z), self.return_alt_m, self.cruise_speed_mps,
+                self._mission_settings(), self._options,
+            )
+        except SmoothflightError as error:
+            raise Refused(f"return to launch: {error}") from None
         self._task = _Task.RTL
         self._redirect(sim, plan, 0, "return to launch")
 
@@ -645,6 +655,12 @@ class LiveVehicle:
             if self._landing and sim.safe_landing == self._landing:
                 sim.command_landing("")
         self._reset_commands()
+
+    def _takeoff_plan(self, x: float, y: float, alt_m: float) -> Plan:
+        try:
+            return takeoff_plan(x, y, alt_m, self._mission_settings(), self._options)
+        except SmoothflightError as error:
+            raise Refused(f"takeoff: {error}") from None
 
     def _on_plan(self, plan: Plan) -> None:
         """On the launch pad: the FSM's plan replaced before the takeoff."""
