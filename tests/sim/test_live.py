@@ -21,7 +21,7 @@ from smoothflight.sim.live import (
     LiveVehicle,
     Refused,
 )
-from smoothflight.sim.live_reference import POSCTL_SPEED_MPS
+from smoothflight.sim.live_reference import POSCTL_CLIMB_MPS, POSCTL_SPEED_MPS, POSCTL_YAW_RATE_RAD_S
 from smoothflight.sim.log import INDEX
 from smoothflight.sim.loop import EndReason, Envelope, SimSettings, fly
 from smoothflight.trajectory.feasibility import flyable_plan
@@ -112,6 +112,18 @@ def _posctl_forward(vehicle: LiveVehicle, seconds: float) -> None:
     for _ in range(round(seconds / vehicle.ts)):
         vehicle.sticks(1.0, 0.0, 0.5, 0.0)
         vehicle.step()
+
+
+def test_posctl_throttle_up_climbs_at_the_commanded_rate_and_rudder_turns_at_its_rate():
+    vehicle = _airborne()
+    vehicle.pilot(FlightMode.POSCTL)
+    psi0 = vehicle.attitude_rad[2]
+    for _ in range(round(6.0 / vehicle.ts)):
+        vehicle.sticks(0.0, 0.0, 0.75, 0.5)
+        vehicle.step()
+    assert vehicle.velocity_ned_mps[2] == pytest.approx(-0.5 * POSCTL_CLIMB_MPS, abs=0.15)
+    turned = math.remainder(vehicle.attitude_rad[2] - psi0, 2.0 * math.pi)
+    assert turned == pytest.approx(0.5 * POSCTL_YAW_RATE_RAD_S * 6.0, abs=math.radians(10.0))
 
 
 def test_posctl_full_forward_stick_flies_north_at_the_commanded_speed():
@@ -322,6 +334,10 @@ def test_refusals_say_why():
         vehicle.sticks(0.0, 0.0, 1.5, 0.0)
     with pytest.raises(Refused, match="takeoff altitude"):
         vehicle.takeoff(-1.0)
+    with pytest.raises(Refused, match="cruise speed"):
+        vehicle.cruise_speed_mps = 20.0
+    with pytest.raises(Refused, match="takeoff altitude"):
+        vehicle.takeoff_alt_m = math.nan
     vehicle = _airborne()
     with pytest.raises(Refused, match="already flying"):
         vehicle.takeoff()

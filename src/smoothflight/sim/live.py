@@ -25,6 +25,7 @@ import numpy as np
 
 from smoothflight.control.autopilot import AutopilotConfig
 from smoothflight.control.manual import STICK_LIMIT, Sticks
+from smoothflight.envelope import MAX_SPEED_MPS
 from smoothflight.errors import SmoothflightError
 from smoothflight.fsm import Mode
 from smoothflight.fsm.heading import initial_heading
@@ -115,9 +116,7 @@ class LiveVehicle:
         self.lost = ""
         self.takeoff_alt_m = takeoff_alt_m
         self.return_alt_m = 10.0
-        """RTL climbs to this height (m) first when it is lower (PX4's RTL_RETURN_ALT)."""
         self.cruise_speed_mps = 5.0
-        """The return leg's speed (m/s)."""
         if mission is not None:
             self.set_mission(mission)
 
@@ -161,6 +160,26 @@ class LiveVehicle:
     @takeoff_alt_m.setter
     def takeoff_alt_m(self, alt_m: float) -> None:
         self._takeoff_alt_m = _altitude(alt_m, "takeoff altitude")
+
+    @property
+    def return_alt_m(self) -> float:
+        """RTL climbs to this height (m) first when it is lower (PX4's RTL_RETURN_ALT)."""
+        return self._return_alt_m
+
+    @return_alt_m.setter
+    def return_alt_m(self, alt_m: float) -> None:
+        self._return_alt_m = _altitude(alt_m, "return altitude")
+
+    @property
+    def cruise_speed_mps(self) -> float:
+        """The return leg's speed (m/s), within the envelope's ``MAX_SPEED_MPS``."""
+        return self._cruise_speed_mps
+
+    @cruise_speed_mps.setter
+    def cruise_speed_mps(self, v_mps: float) -> None:
+        if not (isinstance(v_mps, int | float) and math.isfinite(v_mps) and 0.0 < v_mps <= MAX_SPEED_MPS):
+            raise Refused(f"cruise speed: must be a speed in (0, {MAX_SPEED_MPS:g}] m/s, got {v_mps!r}")
+        self._cruise_speed_mps = float(v_mps)
 
     @property
     def fsm_mode(self) -> Mode:
