@@ -206,6 +206,40 @@ def test_hold_then_resume_reaches_the_remaining_waypoints_and_reports_each():
     assert math.hypot(x - 16.0, y) < 0.5
 
 
+STEP_LIMIT = 0.01
+"""A 'step' in δ: a change within one tick above 0.5 % of the stick's travel (as tests/sim/test_loop.py)."""
+
+
+def test_hold_resume_posctl_and_land_switch_without_a_step_in_delta():
+    vehicle = LiveVehicle(SimSettings(), _short_mission())
+    vehicle.start_mission()
+    assert _run(vehicle, 60.0, lambda v: v.fsm_mode is Mode.WP_FOLLOW)
+    _run(vehicle, 4.0)
+    switches = []
+
+    def switch(command) -> None:
+        switches.append(round(vehicle.time_s / vehicle.ts))  # armed at boot: log row = boot tick
+        command()
+
+    switch(vehicle.hold)
+    _run(vehicle, 4.0)
+    switch(vehicle.start_mission)
+    _run(vehicle, 6.0)
+    switch(lambda: vehicle.pilot(FlightMode.POSCTL))
+    for _ in range(200):
+        vehicle.sticks(0.5, 0.0, 0.5, 0.0)
+        vehicle.step()
+    switch(vehicle.start_mission)
+    _run(vehicle, 6.0)
+    switch(vehicle.land)
+    assert _run(vehicle, 60.0, lambda v: not v.armed)
+    data = vehicle.flights()[-1].log.data
+    delta = data[:, [INDEX[name] for name in ("d_col", "d_lon", "d_lat", "d_ped")]]
+    steps = np.abs(np.diff(delta, axis=0)).max(axis=1)
+    for k in switches:
+        assert steps[k - 5:k + 100].max() < STEP_LIMIT
+
+
 def test_manual_sticks_move_delta_around_the_takeover_sticks_and_silence_holds():
     vehicle = _airborne()
     vehicle.step()
