@@ -401,10 +401,10 @@ def test_the_boot_clock_runs_disarmed_and_event_times_are_boot_times():
 
 
 _COMMANDS = ("arm", "disarm", "start_mission", "takeoff", "land", "return_to_launch", "hold", "manual",
-             "posctl", "sticks", "set_speed", "set_current", "force")
+             "posctl", "sticks", "set_speed", "set_current", "force", "set_mission", "clear_mission")
 
 
-@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(hs.lists(hs.tuples(hs.sampled_from(_COMMANDS), hs.floats(-2.0, 2.0), hs.integers(0, 400)),
                 min_size=1, max_size=8))
 def test_random_commands_raise_only_refused_and_keep_the_state_finite(sequence):
@@ -425,6 +425,8 @@ def test_random_commands_raise_only_refused_and_keep_the_state_finite(sequence):
                 vehicle.disarm(force=True)
             elif command == "takeoff":
                 vehicle.takeoff(2.0 + abs(value))
+            elif command == "set_mission":
+                vehicle.set_mission(_short_mission())
             else:
                 getattr(vehicle, command)()
         except Refused as refused:

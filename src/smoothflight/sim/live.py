@@ -221,6 +221,15 @@ class LiveVehicle:
         return float(self._state[st.FUEL])
 
     @property
+    def fuel_capacity_kg(self) -> float:
+        """A full tank (kg): each flight starts with the fuel the last one left."""
+        return float(self._p[prm.FUEL_CAPACITY])
+
+    @property
+    def rotor_speed_nominal_rad_s(self) -> float:
+        return float(self._p[prm.OMEGA_NOM])
+
+    @property
     def controls(self) -> Sticks:
         """δ_col, δ_lon, δ_lat, δ_ped, δ_t of the last tick (zero at rest)."""
         if self._sim is None or self._sim.k == 0:
