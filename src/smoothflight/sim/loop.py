@@ -564,8 +564,10 @@ class Simulation:
     def place(self, x_m: float, y_m: float, psi_rad: float, fuel_kg: float) -> None:
         """Before the first tick: the vehicle rests at (x, y) with heading ψ and ``fuel_kg`` on
         board, and the FSM starts from there (its takeoff climbs from there, fsm/rejoin.py)."""
-        self.x[:] = st.ground_state(self._arrays[16], x_m, y_m, psi_rad=psi_rad)
-        self.x[st.FUEL] = fuel_kg
+        if self.k != 0:
+            raise SimError("place: the vehicle is placed before its first tick")
+        # The state is still the rest state the set-up made: only where it rests changes.
+        self.x[st.X], self.x[st.Y], self.x[st.PSI], self.x[st.FUEL] = x_m, y_m, psi_rad, fuel_kg
         fsm = self._fsm
         moved = (x_m, y_m) != (fsm.x, fsm.y)
         self.replace_fsm(fsm._replace(x=x_m, y=y_m, psi=wrap_pi(psi_rad), rejoin=fsm.rejoin or moved))
