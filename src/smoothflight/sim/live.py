@@ -19,7 +19,6 @@ The vehicle's own plans (takeoff, return) are in sim/live_plans.py. The design i
 from __future__ import annotations
 
 import math
-from enum import StrEnum
 
 import numpy as np
 
@@ -43,8 +42,8 @@ from smoothflight.sim.live_events import (
 from smoothflight.sim.live_fsm import hover_here, logged, on_plan, redirected, speeds_swapped
 from smoothflight.sim.live_plans import return_plan, speed_plan, takeoff_plan
 from smoothflight.sim.live_reference import Reference, brake_step, outputs, posctl_step
+from smoothflight.sim.live_view import Task, VehicleView
 from smoothflight.sim.loop import EndReason, Flight, SimSettings, Simulation
-from smoothflight.sim.metrics import ned_velocity
 from smoothflight.trajectory.feasibility import flyable_plan
 from smoothflight.trajectory.plan import Plan, PlanOptions
 
@@ -58,24 +57,11 @@ X-Cell's trim δ_lon is ≈ 0; a tenth of the travel tilts it by several degrees
 LANDED_S = 2.0
 """Skids on the ground this long under a pilot or a hold is a landing: the vehicle disarms (PX4's
 COM_DISARM_LAND). The FSM's own landings end in End and disarm at once."""
-ON_SKIDS_M, ON_SKIDS_MPS = 0.05, 0.3
-"""The landing detector's skid height and speed (ground contact holds them far lower)."""
 MAX_TAKEOFF_ALT_M = 100.0
 """Highest takeoff or return altitude a command may ask for (m)."""
-_GROUND_MODES = frozenset({Mode.OFF, Mode.GROUND, Mode.RUNUP})
 
 
-class _Task(StrEnum):
-    """Whose plan the FSM flies."""
-
-    MISSION = "mission"
-    TAKEOFF = "takeoff"
-    RTL = "rtl"
-    NONE = "none"
-    """The vehicle's own plan is done (a takeoff that reached its height)."""
-
-
-class LiveVehicle:
+class LiveVehicle(VehicleView):
     """The simulated vehicle ``smoothflight serve`` runs (module docstring; docs/live.md)."""
 
     def __init__(
@@ -87,33 +73,20 @@ class LiveVehicle:
         params: prm.XCellParams | None = None,
         takeoff_alt_m: float = 2.5,
     ) -> None:
-        self._settings = settings or SimSettings()
+        super().__init__(settings or SimSettings(), params)
         self._options = options or PlanOptions()
-        self._autopilot, self._params = autopilot, params
-        self._p = prm.to_array(params or prm.load_params())
-        self.ts = self._settings.fsm.ts_s
-        self._tick = 0
-        self._arm_tick = 0
-        self._sim: Simulation | None = None
+        self._autopilot = autopilot
         self._flights: list[Flight] = []
         self._events: list[LiveEvent] = []
         self._seen = 0
         self._flown = False
-        self._rest = st.ground_state(self._p)
-        self._task = _Task.MISSION
-        self._mission: Mission | None = None
-        self._plan: Plan | None = None
-        self._current = 0
         self._resume_at: int | None = None
         """A waypoint set while holding: the next mission start flies there."""
-        self._hold: Reference | None = None
-        self._pilot_mode: FlightMode | None = None
         self._stick_values = (0.0, 0.0, 0.5, 0.0)
         self._stick_tick = 0
         self._trim: Sticks | None = None
         self._landing = ""
         self._skid_ticks = 0
-        self.lost = ""
         self.takeoff_alt_m = takeoff_alt_m
         self.return_alt_m = 10.0
         self.cruise_speed_mps = 5.0
@@ -123,31 +96,13 @@ class LiveVehicle:
     # ------------------------------------------------------------------ what clients see
 
     @property
-    def time_s(self) -> float:
-        """Simulated time since boot (s)."""
-        return self._tick * self.ts
-
-    @property
-    def armed(self) -> bool:
-        return self._sim is not None
-
-    @property
-    def mission(self) -> Mission | None:
-        return self._mission
-
-    @property
-    def plan(self) -> Plan | None:
-        """The current mission's plan (with any speed change)."""
-        return self._plan
-
-    @property
     def options(self) -> PlanOptions:
         return self._options
 
     @options.setter
     def options(self, options: PlanOptions) -> None:
         """New smoothing: the mission is planned again; refused while it is being flown."""
-        if self._flying(_Task.MISSION):
+        if self._flying(Task.MISSION):
             raise Refused("smoothing: cannot change while the mission is being flown")
         plan = flyable_plan(self._mission, options) if self._mission is not None else None
         self._options, self._plan = options, plan
@@ -180,124 +135,6 @@ class LiveVehicle:
         if not (isinstance(v_mps, int | float) and math.isfinite(v_mps) and 0.0 < v_mps <= MAX_SPEED_MPS):
             raise Refused(f"cruise speed: must be a speed in (0, {MAX_SPEED_MPS:g}] m/s, got {v_mps!r}")
         self._cruise_speed_mps = float(v_mps)
-
-    @property
-    def fsm_mode(self) -> Mode:
-        return self._sim.fsm.mode if self._sim is not None else Mode.OFF
-
-    @property
-    def _state(self) -> np.ndarray:
-        return self._sim.x if self._sim is not None else self._rest
-
-    @property
-    def position_ned_m(self) -> tuple[float, float, float]:
-        """The skids' NED position (m) in the mission's local frame; altitude is −z."""
-        x = self._state
-        return (float(x[st.X]), float(x[st.Y]), float(x[st.Z] + self._p[prm.CG_HEIGHT]))
-
-    @property
-    def velocity_ned_mps(self) -> tuple[float, float, float]:
-        x = self._state
-        n, e, d = ned_velocity(*(np.array([x[j]]) for j in (st.U, st.V, st.W, st.PHI, st.THETA, st.PSI)))
-        return (float(n[0]), float(e[0]), float(d[0]))
-
-    @property
-    def attitude_rad(self) -> tuple[float, float, float]:
-        """φ, θ, ψ (ψ wrapped to [−π, π))."""
-        x = self._state
-        return (float(x[st.PHI]), float(x[st.THETA]), float(math.remainder(x[st.PSI], 2.0 * math.pi)))
-
-    @property
-    def rates_rad_s(self) -> tuple[float, float, float]:
-        x = self._state
-        return (float(x[st.P]), float(x[st.Q]), float(x[st.R]))
-
-    @property
-    def rotor_speed_rad_s(self) -> float:
-        return float(self._state[st.OMEGA])
-
-    @property
-    def fuel_kg(self) -> float:
-        return float(self._state[st.FUEL])
-
-    @property
-    def fuel_capacity_kg(self) -> float:
-        """A full tank (kg): each flight starts with the fuel the last one left."""
-        return float(self._p[prm.FUEL_CAPACITY])
-
-    @property
-    def rotor_speed_nominal_rad_s(self) -> float:
-        return float(self._p[prm.OMEGA_NOM])
-
-    @property
-    def controls(self) -> Sticks:
-        """δ_col, δ_lon, δ_lat, δ_ped, δ_t of the last tick (zero at rest)."""
-        if self._sim is None or self._sim.k == 0:
-            return Sticks(0.0, 0.0, 0.0, 0.0, 0.0)
-        return self._sim.applied
-
-    @property
-    def estimate_ned_m(self) -> tuple[float, float, float] | None:
-        """The EKF's skid position x̂ (m), None without the estimator or before it starts."""
-        estimate = self._sim.estimate if self._sim is not None else None
-        if estimate is None:
-            return None
-        return (float(estimate[st.X]), float(estimate[st.Y]), float(estimate[st.Z] + self._p[prm.CG_HEIGHT]))
-
-    @property
-    def sensors_healthy(self) -> dict[str, bool]:
-        """The simulated sensors are always present and healthy (faults act on the state, not on
-        these flags)."""
-        return {name: True for name in ("gps", "gyro", "accel", "mag", "baro")}
-
-    @property
-    def current_waypoint(self) -> int:
-        """The mission waypoint flown to (index, 0 = the ground start)."""
-        sim = self._sim
-        if sim is None or self._task is not _Task.MISSION or sim.fsm.machine.plan is not self._plan:
-            return self._current
-        fsm = sim.fsm
-        if fsm.mode in _GROUND_MODES:
-            return 1
-        if fsm.mode is Mode.END:
-            return fsm.machine.n
-        if fsm.mode is Mode.HOVER and not fsm.rejoin:
-            return fsm.i  # hovering at it
-        return min(fsm.i + 1, fsm.machine.n)
-
-    @property
-    def landed_state(self) -> LandedState:
-        sim = self._sim
-        if sim is None:
-            return LandedState.UNDEFINED if self.lost else LandedState.ON_GROUND
-        mode = sim.fsm.mode
-        if mode in _GROUND_MODES or (mode is Mode.END and self._on_ground()):
-            return LandedState.ON_GROUND
-        if mode is Mode.TAKEOFF and self._task is not _Task.RTL and self._hold is None:
-            return LandedState.TAKEOFF
-        if mode in (Mode.WP_LAND, Mode.DESCENT):
-            return LandedState.LANDING
-        return LandedState.ON_GROUND if self._on_skids() else LandedState.IN_AIR
-
-    @property
-    def flight_mode(self) -> FlightMode:
-        sim = self._sim
-        if sim is None:
-            return FlightMode.READY
-        if self._pilot_mode is not None:
-            return self._pilot_mode
-        if self._hold is not None:
-            return FlightMode.LOITER
-        mode = sim.fsm.mode
-        if mode in _GROUND_MODES or mode is Mode.END:
-            return FlightMode.READY if self._on_ground() else FlightMode.LOITER
-        if self._task is _Task.RTL:
-            return FlightMode.RTL
-        if sim.safe_landing or mode in (Mode.WP_LAND, Mode.DESCENT):
-            return FlightMode.LAND
-        if self._task is _Task.TAKEOFF or mode is Mode.TAKEOFF:
-            return FlightMode.TAKEOFF
-        return FlightMode.MISSION
 
     def events(self) -> list[LiveEvent]:
         """The events since the last call (drained)."""
@@ -354,9 +191,9 @@ class LiveVehicle:
         fsm = sim.fsm
         # A takeoff's plan ends in a hover at its top: held there until another command. End in the
         # air (a mission whose last waypoint has speed) holds its stopped reference by itself.
-        if self._task is _Task.TAKEOFF and fsm.mode is Mode.HOVER and self._hold is None:
+        if self._task is Task.TAKEOFF and fsm.mode is Mode.HOVER and self._hold is None:
             self._start_hold()
-            self._task = _Task.NONE
+            self._task = Task.NONE
         if sim.ended:
             self._end_flight(sim)
             return
@@ -373,7 +210,7 @@ class LiveVehicle:
         t0 = self._arm_tick * self.ts
         for event in new:
             self._emit("transition", transition_text(event, -fsm.z), t0 + event.t_s)
-            if self._task is not _Task.MISSION or fsm.machine.plan is not self._plan or sim.safe_landing:
+            if self._task is not Task.MISSION or fsm.machine.plan is not self._plan or sim.safe_landing:
                 continue
             waypoint = reached_waypoint(event, fsm.machine.plan.mission)
             if waypoint >= 0:
@@ -401,18 +238,18 @@ class LiveVehicle:
         """The vehicle's mission, planned as ``fly`` plans it (a refused mission raises the
         planner's error and the previous one stays). In flight only while holding: it is then
         flown from the hover point on the next mission start."""
-        if self._flying(_Task.MISSION):
+        if self._flying(Task.MISSION):
             raise Refused("a mission is being flown: hold (AUTO.LOITER) before uploading another")
         plan = flyable_plan(mission, self._options)
         self._mission, self._plan, self._current, self._resume_at = mission, plan, 0, None
         if self._sim is None and not self._flown:
             first = mission.waypoints[0]
             self._rest = st.ground_state(self._p, first.x, first.y, psi_rad=initial_heading(plan))
-        elif self._on_launch_pad() and self._task is _Task.MISSION:
+        elif self._on_launch_pad() and self._task is Task.MISSION:
             self._on_plan(plan)
 
     def clear_mission(self) -> None:
-        if self._flying(_Task.MISSION):
+        if self._flying(Task.MISSION):
             raise Refused("a mission is being flown: hold or land before clearing it")
         self._mission = self._plan = self._resume_at = None
         self._current = 0
@@ -432,7 +269,7 @@ class LiveVehicle:
         if waypoint == 0:
             raise Refused("waypoint 0 is the ground start: in the air, choose 1 or later")
         self._current = waypoint
-        if self._flying(_Task.MISSION):
+        if self._flying(Task.MISSION):
             self._redirect(sim, self._need_plan(), waypoint - 1, f"towards WP {waypoint}")
         else:
             self._resume_at = waypoint
@@ -447,10 +284,10 @@ class LiveVehicle:
             raise Refused("no fuel on board")
         x, y = float(self._rest[st.X]), float(self._rest[st.Y])
         if self._plan is not None:
-            plan, task = self._plan, _Task.MISSION
+            plan, task = self._plan, Task.MISSION
         else:
             plan = self._takeoff_plan(x, y, self.takeoff_alt_m)
-            task = _Task.TAKEOFF
+            task = Task.TAKEOFF
         sim = Simulation(plan, self._settings, self._autopilot, self._params)
         sim.launch, sim.open_ended = False, True
         if self._flown:
@@ -488,21 +325,21 @@ class LiveVehicle:
         if self._on_launch_pad():
             if sim.fsm.machine.plan is not plan:
                 self._on_plan(plan)
-            self._task, sim.launch = _Task.MISSION, True
+            self._task, sim.launch = Task.MISSION, True
             return
         if self._on_ground():
             raise Refused("landed: disarm and arm again to fly the mission")
-        if self._flying(_Task.MISSION) and not self._landing:
+        if self._flying(Task.MISSION) and not self._landing:
             return
         fsm = sim.fsm
         if self._resume_at is not None:
             i = self._resume_at - 1
-        elif self._task is _Task.MISSION and fsm.machine.plan is plan and fsm.mode is not Mode.END:
+        elif self._task is Task.MISSION and fsm.machine.plan is plan and fsm.mode is not Mode.END:
             i = fsm.i  # the leg interrupted (Pilot_assist keeps Γ's i), or the waypoint held
         else:
             i = 1  # in the air the takeoff is not flown again: towards waypoint 2
         self._resume_at = None
-        self._task = _Task.MISSION
+        self._task = Task.MISSION
         self._redirect(sim, plan, min(i, plan.n - 1), "mission")
 
     def takeoff(self, alt_m: float | None = None) -> None:
@@ -515,7 +352,7 @@ class LiveVehicle:
         sim = self._need_sim()
         x, y = sim.fsm.x, sim.fsm.y
         self._on_plan(self._takeoff_plan(x, y, alt))
-        self._task, sim.launch = _Task.TAKEOFF, True
+        self._task, sim.launch = Task.TAKEOFF, True
 
     def land(self) -> None:
         """Hold, then descend where the vehicle is (the FSM's safe landing)."""
@@ -526,8 +363,8 @@ class LiveVehicle:
         fsm = sim.fsm
         if fsm.mode is not Mode.HOVER or fsm.aborted or fsm.rejoin:
             sim.replace_fsm(logged(fsm, hover_here(fsm), "land"))
-        if self._task is _Task.RTL:
-            self._task = _Task.NONE
+        if self._task is Task.RTL:
+            self._task = Task.NONE
         self._landing = "land commanded"
         sim.command_landing(self._landing)
 
@@ -542,7 +379,7 @@ class LiveVehicle:
             )
         except SmoothflightError as error:
             raise Refused(f"return to launch: {error}") from None
-        self._task = _Task.RTL
+        self._task = Task.RTL
         self._redirect(sim, plan, 0, "return to launch")
 
     def hold(self) -> None:
@@ -557,7 +394,7 @@ class LiveVehicle:
         if not (math.isfinite(v_mps) and v_mps > 0.0):
             raise Refused(f"speed: must be a finite speed > 0 m/s, got {v_mps!r}")
         sim = self._sim
-        flying = self._flying(_Task.MISSION) and sim is not None and sim.fsm.machine.plan is self._plan
+        flying = self._flying(Task.MISSION) and sim is not None and sim.fsm.machine.plan is self._plan
         first = self.current_waypoint if flying else 0
         try:
             plan = speed_plan(mission, first, v_mps, self._options)
@@ -565,7 +402,7 @@ class LiveVehicle:
             raise Refused(f"speed {v_mps:g} m/s: {error}") from None
         if flying and sim is not None:
             sim.replace_fsm(speeds_swapped(sim.fsm, plan, self._settings.fsm, v_mps))
-        elif self._on_launch_pad() and self._task is _Task.MISSION:
+        elif self._on_launch_pad() and self._task is Task.MISSION:
             self._on_plan(plan)
         self._plan = plan
 
@@ -613,11 +450,6 @@ class LiveVehicle:
         self._rest_at(sim.x)
         self._emit("disarmed", text)
 
-    def _on_skids(self) -> bool:
-        """The skids within ``ON_SKIDS_M`` of the ground, slower than ``ON_SKIDS_MPS``."""
-        speed = math.hypot(*self.velocity_ned_mps)
-        return -self.position_ned_m[2] < ON_SKIDS_M and speed < ON_SKIDS_MPS
-
     def _emit(self, kind: str, text: str, t_s: float | None = None, waypoint: int = -1) -> None:
         self._events.append(LiveEvent(self.time_s if t_s is None else t_s, kind, text, waypoint))
 
@@ -650,27 +482,6 @@ class LiveVehicle:
         if self._on_ground():
             raise Refused(f"{command}: on the ground")
         return sim
-
-    def _on_ground(self) -> bool:
-        """Disarmed, or armed and not yet flying, or landed."""
-        sim = self._sim
-        if sim is None:
-            return True
-        mode = sim.fsm.mode
-        if mode in _GROUND_MODES:
-            return True
-        return sim.fsm.mode is Mode.END and sim.state[st.Z] >= st.rest_z(self._p) - 0.05
-
-    def _on_launch_pad(self) -> bool:
-        """Armed, the launch gate closed or just opened: the takeoff has not begun."""
-        return self._sim is not None and self._sim.fsm.mode in _GROUND_MODES
-
-    def _flying(self, task: _Task) -> bool:
-        """In the air with ``task``'s plan, not held by a command or a pilot."""
-        return (
-            self._sim is not None and not self._on_ground() and self._task is task
-            and self._hold is None and self._pilot_mode is None and self._sim.fsm.mode is not Mode.END
-        )
 
     def _mission_settings(self) -> Settings:
         return self._mission.settings if self._mission is not None else Settings()

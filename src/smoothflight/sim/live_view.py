@@ -1,0 +1,228 @@
+"""What a live vehicle shows its clients: its clock, state, modes and current waypoint.
+
+:class:`VehicleView` holds the vehicle's state and derives, without changing it, everything a
+ground station reads (sim/live.py's ``LiveVehicle`` adds the clock's ticks and the commands):
+positions of the skids in the mission's local NED frame, SI units, the flight mode from the FSM
+state and the command in force (docs/live.md, "Modes").
+"""
+
+from __future__ import annotations
+
+import math
+from enum import StrEnum
+
+import numpy as np
+
+from smoothflight.control.manual import Sticks
+from smoothflight.fsm import Mode
+from smoothflight.mission import Mission
+from smoothflight.plant import params as prm
+from smoothflight.plant import state as st
+from smoothflight.sim.live_events import FlightMode, LandedState
+from smoothflight.sim.live_reference import Reference
+from smoothflight.sim.loop import SimSettings, Simulation
+from smoothflight.sim.metrics import ned_velocity
+from smoothflight.trajectory.plan import Plan
+
+__all__ = ["GROUND_MODES", "ON_SKIDS_M", "ON_SKIDS_MPS", "Task", "VehicleView"]
+
+ON_SKIDS_M, ON_SKIDS_MPS = 0.05, 0.3
+"""The landing detector's skid height and speed (ground contact holds them far lower)."""
+GROUND_MODES = frozenset({Mode.OFF, Mode.GROUND, Mode.RUNUP})
+
+
+class Task(StrEnum):
+    """Whose plan the FSM flies."""
+
+    MISSION = "mission"
+    TAKEOFF = "takeoff"
+    RTL = "rtl"
+    NONE = "none"
+    """The vehicle's own plan is done (a takeoff that reached its height)."""
+
+
+class VehicleView:
+    """The live vehicle's state and what clients read of it."""
+
+    def __init__(self, settings: SimSettings, params: prm.XCellParams | None) -> None:
+        self._settings = settings
+        self._params = params
+        self._p = prm.to_array(params or prm.load_params())
+        self.ts = settings.fsm.ts_s
+        self._tick = 0
+        self._arm_tick = 0
+        self._sim: Simulation | None = None
+        self._rest = st.ground_state(self._p)
+        """The plant's state at rest while disarmed."""
+        self._task = Task.MISSION
+        self._mission: Mission | None = None
+        self._plan: Plan | None = None
+        self._current = 0
+        self._hold: Reference | None = None
+        """The external reference of a hold or of POSCTL, None while the FSM's own is flown."""
+        self._pilot_mode: FlightMode | None = None
+        self.lost = ""
+        """"" or why the flight was lost (the vehicle stopped, commands that fly refused)."""
+
+    @property
+    def time_s(self) -> float:
+        """Simulated time since boot (s)."""
+        return self._tick * self.ts
+
+    @property
+    def armed(self) -> bool:
+        return self._sim is not None
+
+    @property
+    def mission(self) -> Mission | None:
+        return self._mission
+
+    @property
+    def plan(self) -> Plan | None:
+        """The current mission's plan (with any speed change)."""
+        return self._plan
+
+    @property
+    def fsm_mode(self) -> Mode:
+        return self._sim.fsm.mode if self._sim is not None else Mode.OFF
+
+    @property
+    def _state(self) -> np.ndarray:
+        return self._sim.x if self._sim is not None else self._rest
+
+    @property
+    def position_ned_m(self) -> tuple[float, float, float]:
+        """The skids' NED position (m) in the mission's local frame; altitude is −z."""
+        x = self._state
+        return (float(x[st.X]), float(x[st.Y]), float(x[st.Z] + self._p[prm.CG_HEIGHT]))
+
+    @property
+    def velocity_ned_mps(self) -> tuple[float, float, float]:
+        x = self._state
+        n, e, d = ned_velocity(*(np.array([x[j]]) for j in (st.U, st.V, st.W, st.PHI, st.THETA, st.PSI)))
+        return (float(n[0]), float(e[0]), float(d[0]))
+
+    @property
+    def attitude_rad(self) -> tuple[float, float, float]:
+        """φ, θ, ψ (ψ wrapped to [−π, π))."""
+        x = self._state
+        return (float(x[st.PHI]), float(x[st.THETA]), float(math.remainder(x[st.PSI], 2.0 * math.pi)))
+
+    @property
+    def rates_rad_s(self) -> tuple[float, float, float]:
+        x = self._state
+        return (float(x[st.P]), float(x[st.Q]), float(x[st.R]))
+
+    @property
+    def rotor_speed_rad_s(self) -> float:
+        return float(self._state[st.OMEGA])
+
+    @property
+    def fuel_kg(self) -> float:
+        return float(self._state[st.FUEL])
+
+    @property
+    def fuel_capacity_kg(self) -> float:
+        """A full tank (kg): each flight starts with the fuel the last one left."""
+        return float(self._p[prm.FUEL_CAPACITY])
+
+    @property
+    def rotor_speed_nominal_rad_s(self) -> float:
+        return float(self._p[prm.OMEGA_NOM])
+
+    @property
+    def controls(self) -> Sticks:
+        """δ_col, δ_lon, δ_lat, δ_ped, δ_t of the last tick (zero at rest)."""
+        if self._sim is None or self._sim.k == 0:
+            return Sticks(0.0, 0.0, 0.0, 0.0, 0.0)
+        return self._sim.applied
+
+    @property
+    def estimate_ned_m(self) -> tuple[float, float, float] | None:
+        """The EKF's skid position x̂ (m), None without the estimator or before it starts."""
+        estimate = self._sim.estimate if self._sim is not None else None
+        if estimate is None:
+            return None
+        return (float(estimate[st.X]), float(estimate[st.Y]), float(estimate[st.Z] + self._p[prm.CG_HEIGHT]))
+
+    @property
+    def sensors_healthy(self) -> dict[str, bool]:
+        """The simulated sensors are always present and healthy (faults act on the state, not on
+        these flags)."""
+        return {name: True for name in ("gps", "gyro", "accel", "mag", "baro")}
+
+    @property
+    def current_waypoint(self) -> int:
+        """The mission waypoint flown to (index, 0 = the ground start)."""
+        sim = self._sim
+        if sim is None or self._task is not Task.MISSION or sim.fsm.machine.plan is not self._plan:
+            return self._current
+        fsm = sim.fsm
+        if fsm.mode in GROUND_MODES:
+            return 1
+        if fsm.mode is Mode.END:
+            return fsm.machine.n
+        if fsm.mode is Mode.HOVER and not fsm.rejoin:
+            return fsm.i  # hovering at it
+        return min(fsm.i + 1, fsm.machine.n)
+
+    @property
+    def landed_state(self) -> LandedState:
+        sim = self._sim
+        if sim is None:
+            return LandedState.UNDEFINED if self.lost else LandedState.ON_GROUND
+        mode = sim.fsm.mode
+        if mode in GROUND_MODES or (mode is Mode.END and self._on_ground()):
+            return LandedState.ON_GROUND
+        if mode is Mode.TAKEOFF and self._task is not Task.RTL and self._hold is None:
+            return LandedState.TAKEOFF
+        if mode in (Mode.WP_LAND, Mode.DESCENT):
+            return LandedState.LANDING
+        return LandedState.ON_GROUND if self._on_skids() else LandedState.IN_AIR
+
+    @property
+    def flight_mode(self) -> FlightMode:
+        sim = self._sim
+        if sim is None:
+            return FlightMode.READY
+        if self._pilot_mode is not None:
+            return self._pilot_mode
+        if self._hold is not None:
+            return FlightMode.LOITER
+        mode = sim.fsm.mode
+        if mode in GROUND_MODES or mode is Mode.END:
+            return FlightMode.READY if self._on_ground() else FlightMode.LOITER
+        if self._task is Task.RTL:
+            return FlightMode.RTL
+        if sim.safe_landing or mode in (Mode.WP_LAND, Mode.DESCENT):
+            return FlightMode.LAND
+        if self._task is Task.TAKEOFF or mode is Mode.TAKEOFF:
+            return FlightMode.TAKEOFF
+        return FlightMode.MISSION
+
+    def _on_skids(self) -> bool:
+        """The skids within ``ON_SKIDS_M`` of the ground, slower than ``ON_SKIDS_MPS``."""
+        speed = math.hypot(*self.velocity_ned_mps)
+        return -self.position_ned_m[2] < ON_SKIDS_M and speed < ON_SKIDS_MPS
+
+    def _on_ground(self) -> bool:
+        """Disarmed, or armed and not yet flying, or landed."""
+        sim = self._sim
+        if sim is None:
+            return True
+        mode = sim.fsm.mode
+        if mode in GROUND_MODES:
+            return True
+        return sim.fsm.mode is Mode.END and sim.state[st.Z] >= st.rest_z(self._p) - 0.05
+
+    def _on_launch_pad(self) -> bool:
+        """Armed, the launch gate closed or just opened: the takeoff has not begun."""
+        return self._sim is not None and self._sim.fsm.mode in GROUND_MODES
+
+    def _flying(self, task: Task) -> bool:
+        """In the air with ``task``'s plan, not held by a command or a pilot."""
+        return (
+            self._sim is not None and not self._on_ground() and self._task is task
+            and self._hold is None and self._pilot_mode is None and self._sim.fsm.mode is not Mode.END
+        )
+
