@@ -82,7 +82,8 @@ def test_a_mission_ending_in_the_air_holds_there_and_the_log_grows_past_its_time
     _run(vehicle, 120.0)
     assert vehicle.armed and vehicle.flight_mode is FlightMode.LOITER
     x, y, z = vehicle.position_ned_m
-    assert math.hypot(x - 100.0, y) < 3.0 and abs(z + 10.0) < 0.3
+    stop = 100.0 + 1.0**2 / (2.0 * BRAKE_MPS2)  # End brakes from the last waypoint's 1 m/s, north
+    assert math.hypot(x - stop, y) < 0.3 and abs(z + 10.0) < 0.3
 
 
 def test_arming_alone_waits_on_the_ground_at_rotor_speed_behind_the_launch_gate():
