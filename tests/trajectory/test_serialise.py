@@ -19,7 +19,9 @@ def test_json_holds_segments_and_totals():
     assert data == plan_to_dict(plan)
     assert data["total_length_m"] == pytest.approx(plan.total_length_m, rel=1e-15)
     assert data["total_time_s"] == pytest.approx(plan.total_time_s, rel=1e-15)
-    options = {"position": "catmull-rom", "alpha": 0.5, "ends": "extrapolate", "speed": "hermite"}
+    options = {
+        "position": "catmull-rom", "alpha": 0.5, "ends": "extrapolate", "speed": "hermite", "takeoff": "segment",
+    }
     assert data["options"] == options
     assert len(data["segments"]) == plan.n
     for row, segment in zip(data["segments"], plan.segments, strict=True):

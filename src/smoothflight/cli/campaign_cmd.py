@@ -5,10 +5,21 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from smoothflight.cli.smoothing_args import add_ends_argument, ends_from_args
+from smoothflight.cli.smoothing_args import (
+    add_ends_argument,
+    add_variant_arguments,
+    ends_from_args,
+    variant_from_args,
+)
 from smoothflight.cli.vehicle_args import add_vehicle_arguments, vehicle_from_args
 from smoothflight.errors import UsageError
+
+if TYPE_CHECKING:
+    from smoothflight.experiments.runner import Backend
+    from smoothflight.experiments.scenarios import Suite
+    from smoothflight.sim.vehicle import Vehicle
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -38,6 +49,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="folder of the scenario missions, <scenario>.yaml each (default: the packaged examples)",
     )
     add_ends_argument(parser)
+    add_variant_arguments(parser)
+    parser.add_argument(
+        "--ablation", action="store_true",
+        help="fly the suite under the default, each single change toward the paper (--heading paper, "
+        "--takeoff in-spline, --render paper) and all three, and write DIR/ablation.md and .html: every "
+        "claim's verdict under each, side by side (not with --variant, --heading, --takeoff, --render, "
+        "--estimator)",
+    )
     parser.add_argument(
         "--estimator",
         choices=("none", "ekf"),
@@ -74,18 +93,31 @@ def run(args: argparse.Namespace) -> int:
     if args.dask:
         require_dask()
     suite = suite_by_name(args.suite)
+    variant = variant_from_args(args)
+    if args.ablation:
+        given = [f"--{n}" for n in ("heading", "takeoff", "render") if getattr(args, n) is not None]
+        given += ["--variant"] if args.variant != "smoothflight" else []
+        given += ["--estimator"] if args.estimator != "none" else []
+        if given:
+            raise UsageError(
+                f"--ablation: flies every variant on the true state; give it without {', '.join(given)}"
+            )
     vehicle = vehicle_from_args(args)
     backend = DaskCluster(args.dask) if args.dask else LocalPool(args.workers or default_workers())
     examples = Path(args.examples) if args.examples else default_examples_dir()
+    seeds = args.seeds if args.seeds is not None else suite.seeds
+    if args.ablation:
+        return run_ablation_command(args, suite, seeds, backend, examples, vehicle)
     options = CampaignOptions(
         suite,
-        args.seeds if args.seeds is not None else suite.seeds,
+        seeds,
         Path(args.out),
         backend,
         examples,
         ends_from_args(args),
         args.estimator,
         vehicle,
+        variant,
     )
     outcome = run_campaign(options)
     counts: dict[str, int] = {}
@@ -97,4 +129,26 @@ def run(args: argparse.Namespace) -> int:
         f"wrote {Path(args.out) / 'metrics.csv'}, {Path(args.out) / 'report.md'}, "
         f"{Path(args.out) / 'report.html'} and {Path(args.out) / 'figures'}/"
     )
+    return 0
+
+
+def run_ablation_command(
+    args: argparse.Namespace, suite: Suite, seeds: int, backend: Backend, examples: Path, vehicle: Vehicle
+) -> int:
+    """``--ablation``: every variant of ``experiments.ablation.ABLATION``, then the verdict counts."""
+    from smoothflight.experiments.ablation import AblationOptions, run_ablation
+
+    options = AblationOptions(suite, seeds, Path(args.out), backend, examples, ends_from_args(args), vehicle)
+    outcome = run_ablation(options)
+    for slug, results in outcome.claims.items():
+        counts: dict[str, int] = {}
+        for result in results:
+            counts[result.verdict.value] = counts.get(result.verdict.value, 0) + 1
+        print(f"{slug}: " + ", ".join(f"{n} {v}" for v, n in counts.items()))
+    print(
+        f"{outcome.flown} runs flown, {outcome.cached} from the cache, in {outcome.wall_s:.1f} s wall, "
+        f"{outcome.cpu_s:.1f} s CPU"
+    )
+    out = Path(args.out)
+    print(f"wrote {out / 'metrics.csv'}, {out / 'ablation.md'} and {out / 'ablation.html'}")
     return 0

@@ -26,14 +26,13 @@ from smoothflight.cli.smoothing_args import (
     DEFAULTS,
     add_render_argument,
     add_smoothing_arguments,
+    fsm_config_from_args,
     options_from_args,
-    render_mode_from_args,
 )
 from smoothflight.cli.values import bounded_float, whole_number
 from smoothflight.cli.vehicle_args import add_vehicle_arguments, vehicle_from_args
 from smoothflight.errors import MissionError, UnknownNameError, UsageError
 from smoothflight.formats.geojson import write_geojson
-from smoothflight.fsm import FsmConfig
 from smoothflight.sensors import load_sensor_params
 from smoothflight.sim.configurations import CONFIGURATIONS, configuration
 from smoothflight.sim.describe import estimator_text, fault_notes, outcome, touchdown_text, wind_text
@@ -175,7 +174,7 @@ def run(args: argparse.Namespace) -> int:
         wind_mps=parse_wind(args.wind),
         seed=parse_seed(args.seed),
         manual=parse_manual(args.manual),
-        fsm=FsmConfig(render=render_mode_from_args(args)),
+        fsm=fsm_config_from_args(args),
         estimator=parse_estimator(args),
         faults=faults_from_args(args),
     )
@@ -223,6 +222,10 @@ def summary(flight: Flight) -> dict:
         "outcome": ended.kind,
         "why": ended.why,
         "configuration": meta["configuration"],
+        "variant": meta["variant"],
+        "heading": meta["heading"],
+        "takeoff": meta["takeoff"],
+        "render": meta["render"],
         "seed": meta["seed"],
         "wind_model": meta["wind_model"],
         "wind_mps": meta["wind_mps"],

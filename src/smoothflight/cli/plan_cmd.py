@@ -36,7 +36,7 @@ def format_table(plan: Plan) -> str:
     lines = [
         f"{plan.mission.name} ({plan.mission.source}): position {options.position_name}, "
         f"ends {options.ends.value}, "
-        f"speed {options.speed.value}",
+        f"speed {options.speed.value}, takeoff {options.takeoff.value}",
         f"{'seg':>4} {'kind':<8} {'from':>5} {'to':>5} {'length_m':>11} {'time_s':>10} "
         f"{'v_start':>8} {'v_end':>8} {'hover_s':>8}",
     ]

@@ -13,8 +13,8 @@ from smoothflight.cli.mission_args import add_mission_arguments, load_for_flight
 from smoothflight.cli.smoothing_args import (
     add_render_argument,
     add_smoothing_arguments,
+    fsm_config_from_args,
     options_from_args,
-    render_mode_from_args,
 )
 from smoothflight.cli.values import bounded_float
 from smoothflight.cli.vehicle_args import add_vehicle_arguments, vehicle_from_args
@@ -62,7 +62,7 @@ def parse_ts(text: str) -> float:
 
 def run(args: argparse.Namespace) -> int:
     options = options_from_args(args)
-    config = FsmConfig(ts_s=parse_ts(args.ts), render=render_mode_from_args(args))
+    config = fsm_config_from_args(args, FsmConfig(ts_s=parse_ts(args.ts)))
     vehicle = vehicle_from_args(args)
     for output in (args.csv, args.plot):
         if output:
@@ -103,7 +103,8 @@ def summary(rendering: Rendering) -> str:
     mission = plan.mission
     lines = [
         f"mission {mission.name} ({mission.source}): {len(mission.waypoints)} waypoints, {plan.n} segments, "
-        f"render {config.render.value}, T_s {config.ts_s:g} s",
+        f"render {config.render.value}, heading {config.heading.value}, "
+        f"takeoff {plan.options.takeoff.value}, T_s {config.ts_s:g} s",
         f"{'state':<13}{'start (s)':>11}{'time (s)':>11}",
     ]
     for visit in visits(rendering):

@@ -1,8 +1,9 @@
 """Per-run cache: one ``.npz`` per finished run, so an interrupted campaign resumes where it stopped.
 
 A cached run is reused only when its fingerprint matches: the mission file's text, the
-configuration, the seed, whether a trace is kept, and the source and data files of every layer a
-flight depends on. Changing any of them runs the flight again; nothing stale is reported.
+configuration, the seed, the variant (heading, takeoff, rendering), whether a trace is kept, and
+the source and data files of every layer a flight depends on. Changing any of them runs the
+flight again; nothing stale is reported.
 """
 
 from __future__ import annotations
@@ -51,6 +52,7 @@ def run_fingerprint(spec: RunSpec, code: str) -> str:
         "ends": spec.ends.value,
         "trace": spec.with_trace,
         "estimator": spec.estimator,
+        "variant": spec.variant.as_dict(),
         "code": code,
     }
     if not spec.vehicle.packaged:

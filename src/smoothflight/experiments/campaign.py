@@ -27,6 +27,7 @@ from smoothflight.experiments.runner import (
 )
 from smoothflight.experiments.scenarios import RunKey, Suite, load_suite, run_keys
 from smoothflight.experiments.table import MetricTable, table_from_records, write_metrics_csv
+from smoothflight.fsm.variant import Variant
 from smoothflight.sim.vehicle import Vehicle
 from smoothflight.trajectory.plan import DEFAULT_ENDS, EndTangents
 
@@ -46,6 +47,8 @@ class CampaignOptions:
     """What every run flies on: "none" (the true state, §7) or "ekf" (the estimate)."""
     vehicle: Vehicle = field(default_factory=Vehicle)
     """The plant's parameters and autopilot every run flies (default: the packaged X-Cell)."""
+    variant: Variant = field(default_factory=Variant)
+    """The heading, takeoff and rendering every run flies (``fsm.variant``)."""
 
 
 @dataclass(frozen=True)
@@ -77,15 +80,15 @@ def run_campaign(
     cache = RunCache(out / "cache")
     records, cached = run_all(
         keys, scenarios, run_fn, cache, options.backend, stream, options.ends, TRACE_SEED, options.estimator,
-        options.vehicle,
+        options.vehicle, options.variant,
     )
-    write_metrics_csv(out / "metrics.csv", keys, records)
+    write_metrics_csv(out / "metrics.csv", keys, records, options.variant.name)
     table = table_from_records(keys, records)
     claims = evaluate_all(table)
     wall = time.monotonic() - start
     info = RunInfo(
         options.suite.name, options.seeds, backend_label(options.backend), options.ends.value, wall, cached,
-        options.estimator,
+        options.estimator, options.variant.name,
     )
     drawers = options.backend.workers if isinstance(options.backend, LocalPool) else default_workers()
     blocks = build_report(info, table, claims, records, scenarios, TRACE_SEED, drawers)

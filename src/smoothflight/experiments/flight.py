@@ -17,6 +17,8 @@ import numpy as np
 from smoothflight.errors import SmoothflightError
 from smoothflight.experiments.record import RunRecord, Trace
 from smoothflight.experiments.scenarios import RunKey, Scenario
+from smoothflight.fsm.config import FsmConfig
+from smoothflight.fsm.variant import Variant
 from smoothflight.mission import V_EPSILON, Mission
 from smoothflight.sim.configurations import configuration
 from smoothflight.sim.estimator import EstimatorKind, EstimatorSettings
@@ -54,6 +56,8 @@ class RunSpec:
     estimator: str = EstimatorKind.NONE.value
     vehicle: Vehicle = field(default_factory=Vehicle)
     """The plant's parameters and the autopilot flown (default: the packaged X-Cell)."""
+    variant: Variant = field(default_factory=Variant)
+    """The heading, takeoff and rendering flown (``fsm.variant``; default smoothflight's)."""
 
     @property
     def key(self) -> RunKey:
@@ -94,9 +98,12 @@ def flight_trace(log: FlightLog) -> Trace:
 
 def fly_spec(spec: RunSpec):
     """The simulator's Flight of ``spec`` (for the runner and for tests that keep the whole log)."""
-    plan = build_plan(spec.scenario.mission, configuration(spec.config).options(spec.ends))
+    options = spec.variant.plan_options(configuration(spec.config).options(spec.ends))
+    plan = build_plan(spec.scenario.mission, options)
     estimator = EstimatorSettings(EstimatorKind(spec.estimator))
-    settings = SimSettings(wind_mps=PAPER_WIND_MPS, seed=spec.seed, estimator=estimator)
+    settings = SimSettings(
+        wind_mps=PAPER_WIND_MPS, seed=spec.seed, estimator=estimator, fsm=spec.variant.fsm_config(FsmConfig())
+    )
     return fly(plan, settings, autopilot=spec.vehicle.autopilot, params=spec.vehicle.params)
 
 

@@ -47,6 +47,8 @@ class RunInfo:
     wall_s: float
     cached: int
     estimator: str = "none"
+    variant: str = "smoothflight"
+    """``fsm.variant``'s name of the heading, takeoff and rendering flown."""
 
 
 def format_value(quantity: str, mean: float, spread: float, seeds: int) -> str:
@@ -238,7 +240,7 @@ def summary_blocks(info: RunInfo, table: MetricTable, records: Mapping[RunKey, R
         f"{flown:.0f} simulated seconds.",
         "Wind: 1 m/s in a randomly turning direction (plant.wind.TurningWind), seeded by the run's seed; "
         "the seeds are common to every configuration, so configurations are compared on the same winds.",
-        f"Spline end tangents: {info.ends}. "
+        f"Spline end tangents: {info.ends}. Variant: {info.variant}. "
         + (
             "Estimation off (true state), as §7.1."
             if info.estimator == "none"

@@ -22,6 +22,7 @@ from smoothflight.experiments.flight import RunSpec
 from smoothflight.experiments.progress import Progress
 from smoothflight.experiments.record import RunRecord
 from smoothflight.experiments.scenarios import RunKey, Scenario
+from smoothflight.fsm.variant import Variant
 from smoothflight.sim.vehicle import Vehicle
 from smoothflight.trajectory.build import build_plan
 from smoothflight.trajectory.plan import DEFAULT_ENDS, EndTangents
@@ -104,11 +105,12 @@ def run_all(
     trace_seed: int = 0,
     estimator: str = "none",
     vehicle: Vehicle | None = None,
+    variant: Variant | None = None,
 ) -> tuple[dict[RunKey, RunRecord], int]:
     """Every run of ``keys`` and how many came from the cache: a run is read back where its
     fingerprint matches, else flown on ``backend`` and cached. Runs with seed ``trace_seed``
-    keep a trace for the figures; every run flies ``vehicle`` on ``estimator`` (RunSpec). The longest missions
-    are sent first, so no long flight is left running alone at the end."""
+    keep a trace for the figures; every run flies ``vehicle`` on ``estimator`` in ``variant``
+    (RunSpec). The longest missions are sent first, so no long flight is left running alone at the end."""
     code = code_fingerprint()
     records: dict[RunKey, RunRecord] = {}
     todo: list[RunSpec] = []
@@ -116,7 +118,7 @@ def run_all(
     for key in keys:
         spec = RunSpec(
             scenarios[key.scenario], key.config, key.seed, ends, key.seed == trace_seed, estimator,
-            vehicle or Vehicle(),
+            vehicle or Vehicle(), variant or Variant(),
         )
         fingerprint = run_fingerprint(spec, code)
         cached = cache.load(key, fingerprint)

@@ -21,30 +21,48 @@ from smoothflight.experiments.quantities import ESTIMATE_QUANTITIES, QUANTITIES
 from smoothflight.experiments.record import RunRecord
 from smoothflight.experiments.scenarios import RunKey
 
-COLUMNS = ("scenario", "config", "seed", "quantity", "value")
+COLUMNS = ("variant", "scenario", "config", "seed", "quantity", "value")
+DEFAULT_VARIANT = "smoothflight"
+"""The variant column of a campaign flown with every command's defaults (``fsm.variant``)."""
 
 
 class MetricsFileError(SmoothflightError):
     """A metrics.csv that cannot be read back."""
 
 
-def metrics_csv_text(keys: Iterable[RunKey], records: Mapping[RunKey, RunRecord]) -> str:
-    """The CSV text: rows in the order of ``keys``, then of QUANTITIES."""
+def metrics_csv_text(
+    keys: Iterable[RunKey], records: Mapping[RunKey, RunRecord], variant: str = DEFAULT_VARIANT
+) -> str:
+    """The CSV text: rows in the order of ``keys``, then of QUANTITIES, each naming ``variant``."""
+    return variants_csv_text([(variant, keys, records)])
+
+
+def variants_csv_text(parts: Iterable[tuple[str, Iterable[RunKey], Mapping[RunKey, RunRecord]]]) -> str:
+    """The CSV text of several variants' runs, one (variant, keys, records) after another."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(COLUMNS)
+    for variant, keys, records in parts:
+        _write_rows(writer, variant, keys, records)
+    return buffer.getvalue()
+
+
+def _write_rows(writer, variant: str, keys: Iterable[RunKey], records: Mapping[RunKey, RunRecord]) -> None:
     for key in keys:
         metrics = records[key].metrics
         missing = [q for q in QUANTITIES if q not in metrics]
         if missing:
             raise MetricsFileError(f"run {key.label}: no value for {', '.join(missing)}")
         for quantity in QUANTITIES + tuple(q for q in ESTIMATE_QUANTITIES if q in metrics):
-            writer.writerow((key.scenario, key.config, key.seed, quantity, repr(float(metrics[quantity]))))
-    return buffer.getvalue()
+            writer.writerow(
+                (variant, key.scenario, key.config, key.seed, quantity, repr(float(metrics[quantity])))
+            )
 
 
-def write_metrics_csv(path: Path, keys: Iterable[RunKey], records: Mapping[RunKey, RunRecord]) -> None:
-    atomic_write_text(path, metrics_csv_text(keys, records))
+def write_metrics_csv(
+    path: Path, keys: Iterable[RunKey], records: Mapping[RunKey, RunRecord], variant: str = DEFAULT_VARIANT
+) -> None:
+    atomic_write_text(path, metrics_csv_text(keys, records, variant))
 
 
 @dataclass(frozen=True)
@@ -98,8 +116,9 @@ def table_from_records(keys: Iterable[RunKey], records: Mapping[RunKey, RunRecor
     )
 
 
-def read_metrics_csv(path: Path) -> MetricTable:
-    """The table of a metrics.csv written by :func:`write_metrics_csv`."""
+def read_metrics_csv(path: Path, variant: str | None = None) -> MetricTable:
+    """The table of a metrics.csv written by :func:`write_metrics_csv`: of ``variant`` (needed when
+    the file holds several, as an ablation's does)."""
     source = str(path)
     try:
         text = Path(path).read_text(encoding="utf-8")
@@ -110,16 +129,25 @@ def read_metrics_csv(path: Path) -> MetricTable:
     if header is None or tuple(header) != COLUMNS:
         raise MetricsFileError(f"{source}: line 1: the header must be {','.join(COLUMNS)}")
     rows = []
+    variants: set[str] = set()
     for number, row in enumerate(reader, start=2):
         try:
-            scenario, config, seed, quantity, value = row
+            name, scenario, config, seed, quantity, value = row
             parsed = float(value)
-            rows.append((scenario, config, int(seed), quantity, parsed))
+            parsed_row = (scenario, config, int(seed), quantity, parsed)
         except ValueError:
             raise MetricsFileError(
-                f"{source}: line {number}: expected scenario,config,seed,quantity,value "
+                f"{source}: line {number}: expected {','.join(COLUMNS)} "
                 "with an integer seed and a number value"
             ) from None
         if not math.isfinite(parsed) and not math.isnan(parsed):
             raise MetricsFileError(f"{source}: line {number}: value must be finite or nan")
+        variants.add(name)
+        if variant is None or name == variant:
+            rows.append(parsed_row)
+    if variant is None and len(variants) > 1:
+        names = ", ".join(sorted(variants))
+        raise MetricsFileError(f"{source}: holds the variants {names}: name one to read")
+    if variant is not None and variant not in variants:
+        raise MetricsFileError(f"{source}: no rows of the variant {variant!r}")
     return table_from_rows(rows)

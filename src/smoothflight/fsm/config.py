@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from enum import StrEnum
 
 from smoothflight.errors import SmoothflightError
 from smoothflight.trajectory.render import RenderMode
@@ -11,6 +12,14 @@ from smoothflight.trajectory.render import RenderMode
 
 class FsmConfigError(SmoothflightError):
     """A machine parameter outside its range; the message names the field and the rule."""
+
+
+class HeadingMode(StrEnum):
+    """ψ_fsm in WP_follow (§6.4): rate-limited to ``yaw_rate_limit_rad_s``, or the paper's
+    ψ_flw = atan2(Δy, Δx) of each step, which steps at a non-smooth corner."""
+
+    RATE_LIMITED = "rate-limited"
+    PAPER = "paper"
 
 
 @dataclass(frozen=True)
@@ -27,6 +36,9 @@ class FsmConfig:
     """Runup aborts to Ground when the rotor is not near nominal after this long."""
     rotor_tolerance: float = 0.03
     """Runup is done when |Ω/Ω_nominal − 1| ≤ this."""
+    heading: HeadingMode = HeadingMode.RATE_LIMITED
+    """RATE_LIMITED: ψ_fsm turns towards the step's direction at most ``yaw_rate_limit_rad_s``;
+    PAPER: ψ_fsm is the step's direction every tick (no limit)."""
     yaw_rate_limit_rad_s: float = math.radians(45.0)
     """The heading reference turns at most this fast (PX4's MPC_YAWRAUTO_MAX default)."""
     brake_decel_mps2: float = 1.0
@@ -49,6 +61,7 @@ class FsmConfig:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "render", RenderMode(self.render))
+        object.__setattr__(self, "heading", HeadingMode(self.heading))
         for name in (
             "ts_s", "runup_timeout_s", "rotor_tolerance", "yaw_rate_limit_rad_s", "brake_decel_mps2",
             "rejoin_accel_mps2", "safe_descent_speed_mps",
@@ -62,3 +75,10 @@ class FsmConfig:
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 raise FsmConfigError(f"FsmConfig: {name} must be finite and not negative, got {value}")
+
+    @property
+    def yaw_step_rad(self) -> float:
+        """Largest turn of ψ_fsm per tick: infinite for the paper's heading (§6.4)."""
+        if self.heading is HeadingMode.PAPER:
+            return math.inf
+        return self.yaw_rate_limit_rad_s * self.ts_s

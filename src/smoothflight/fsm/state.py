@@ -59,7 +59,7 @@ def make_machine(plan: Plan, config: FsmConfig) -> Machine:
         psi0=initial_heading(plan),
         ts=config.ts_s,
         exact=config.render is RenderMode.ARC_LENGTH,
-        yaw_step=config.yaw_rate_limit_rad_s * config.ts_s,
+        yaw_step=config.yaw_step_rad,
         brake_step=config.brake_decel_mps2 * config.ts_s,
         descent_height=plan.mission.settings.descent_height_m,
         descent_speed=plan.mission.settings.descent_speed_mps,

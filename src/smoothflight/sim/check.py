@@ -12,7 +12,8 @@
   z = 0), and no ground contact while the FSM flies (Hover, WP_follow).
 
 :func:`run_matrix` (``smoothflight check``) flies every example mission under every configuration
-for several seeds on local processes and prints one line per flight and the totals.
+and variant (``fsm.variant.ABLATION_VARIANTS``: the default, each single choice of the paper, all
+three) for several seeds on local processes and prints one line per flight and the totals.
 """
 
 from __future__ import annotations
@@ -24,7 +25,8 @@ from pathlib import Path
 import numpy as np
 
 from smoothflight.formats import load_mission
-from smoothflight.fsm import Mode
+from smoothflight.fsm import FsmConfig, Mode
+from smoothflight.fsm.variant import ABLATION_VARIANTS
 from smoothflight.sim.configurations import CONFIGURATIONS, configuration
 from smoothflight.sim.log import FlightLog
 from smoothflight.sim.loop import SimSettings, fly
@@ -82,30 +84,35 @@ def flight_problems(log: FlightLog, lands: bool, flies: bool) -> list[str]:
     return problems
 
 
-def _fly_one(job: tuple[str, str, int]) -> tuple[str, str, int, list[str], float, float]:
-    path, name, seed = job
+def _fly_one(job: tuple[str, str, int, str]) -> tuple[str, str, int, str, list[str], float, float]:
+    path, name, seed, variant_name = job
+    variant = ABLATION_VARIANTS[variant_name]
     mission = load_mission(path)
-    plan = build_plan(mission, configuration(name).options())
-    flight = fly(plan, SimSettings(seed=seed))
+    plan = build_plan(mission, variant.plan_options(configuration(name).options()))
+    flight = fly(plan, SimSettings(seed=seed, fsm=variant.fsm_config(FsmConfig())))
     flies = any(segment.kind is SegmentKind.FLIGHT for segment in plan.segments)
     problems = flight_problems(flight.log, mission.lands, flies)
-    return path, name, seed, problems, flight.duration_s, flight_metrics(flight.log).position_error_m
+    error = flight_metrics(flight.log).position_error_m
+    return path, name, seed, variant_name, problems, flight.duration_s, error
 
 
-def run_matrix(missions: list[str], seeds: int, workers: int) -> int:
-    """Fly every mission of ``missions`` under every configuration for seeds 0 … ``seeds`` − 1 on
-    ``workers`` local processes, printing one line per flight and the totals; 1 if any failed."""
-    jobs = [(m, c, s) for m in missions for c in CONFIGURATIONS for s in range(seeds)]
+def run_matrix(
+    missions: list[str], seeds: int, workers: int, variants: tuple[str, ...] = tuple(ABLATION_VARIANTS)
+) -> int:
+    """Fly every mission of ``missions`` under every configuration and variant of ``variants``
+    (names of ``ABLATION_VARIANTS``) for seeds 0 … ``seeds`` − 1 on ``workers`` local processes,
+    printing one line per flight and the totals; 1 if any failed."""
+    jobs = [(m, c, s, v) for v in variants for m in missions for c in CONFIGURATIONS for s in range(seeds)]
     start = time.perf_counter()
     failed = 0
     simulated = 0.0
     with ProcessPoolExecutor(workers) as pool:
-        for path, name, seed, problems, duration, error in pool.map(_fly_one, jobs):
+        for path, name, seed, variant, problems, duration, error in pool.map(_fly_one, jobs):
             simulated += duration
             failed += bool(problems)
             verdict = "ok" if not problems else "FAIL " + "; ".join(problems)
-            print(f"{Path(path).stem:12s} {name} seed {seed} {duration:7.1f} s  pos {error:.3f} m  {verdict}",
-                  flush=True)
+            print(f"{Path(path).stem:12s} {name} {variant:12s} seed {seed} {duration:7.1f} s  "
+                  f"pos {error:.3f} m  {verdict}", flush=True)
     wall = time.perf_counter() - start
     print(f"{len(jobs)} flights, {failed} failed, {simulated:.0f} simulated s in {wall:.0f} s wall "
           f"({workers} workers)")

@@ -52,6 +52,7 @@ from smoothflight.errors import SmoothflightError
 from smoothflight.fsm import Event, FsmConfig, Mode, Outputs, VehicleReport, initial_state
 from smoothflight.fsm import step as fsm_step
 from smoothflight.fsm.rejoin import rejoin_time_bound_s
+from smoothflight.fsm.variant import variant_of
 from smoothflight.native import entry
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
@@ -312,6 +313,9 @@ def _meta(plan: Plan, settings: SimSettings, offset: float, limit: float) -> dic
         "ends": options.ends.value,
         "speed": options.speed.value,
         "render": settings.fsm.render.value,
+        "heading": settings.fsm.heading.value,
+        "takeoff": options.takeoff.value,
+        "variant": variant_of(options, settings.fsm).name,
         "wind_model": "turning",
         "wind_mps": settings.wind_mps,
         "seed": settings.seed,

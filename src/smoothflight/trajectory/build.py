@@ -1,10 +1,12 @@
 """From a mission to the plan the FSM flies (§5): P, L, T_h and the predicted time.
 
 Segment 0 is the vertical takeoff from the ground start to the waypoint straight above it
-(§6.2); when the mission lands, the last segment is the vertical landing, timed as it is flown
-(WP_land, then Descent: ``trajectory.landing``). Every other segment
+(§6.2) or, with ``TakeoffMode.IN_SPLINE`` and a spline, the spline's first piece from the ground
+start (the paper's Fig. 5: the ground point is the spline's first control point); when the
+mission lands, the last segment is the vertical landing, timed as it is flown (WP_land, then
+Descent: ``trajectory.landing``). Every other segment
 is flight: the cardinal spline (Eq. 2) or the polygon (§7.1) through the airborne waypoints only,
-so the vertical legs never bend the horizontal curve.
+so the vertical legs never bend the horizontal curve (unless the takeoff is in the spline).
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from smoothflight.errors import MissionError
 from smoothflight.mission import Mission, Waypoint
 from smoothflight.trajectory.landing import landing_time
 from smoothflight.trajectory.length import segment_lengths
-from smoothflight.trajectory.plan import Plan, PlanOptions, PositionMode
+from smoothflight.trajectory.plan import Plan, PlanOptions, PositionMode, TakeoffMode
 from smoothflight.trajectory.segment import Segment, SegmentKind
 from smoothflight.trajectory.speed import flight_schedules, vertical_schedule
 from smoothflight.trajectory.spline import cardinal_coefficients, linear_coefficients
@@ -87,13 +89,19 @@ def build_plan(mission: Mission, options: PlanOptions = DEFAULT_OPTIONS) -> Plan
     flight = points[1 : last_airborne + 1]
 
     kinds = [SegmentKind.TAKEOFF]
-    positions = [_vertical_coefficients(points[0], points[1], climbing=True)]
     schedules = [np.array([vertical_schedule(settings.takeoff_speed_mps)])]
     flight_count = len(flight) - 1
-    if flight_count > 0:
-        flight_positions, speeds = _flight_arrays(flight, options)
-        kinds.extend([SegmentKind.FLIGHT] * flight_count)
-        positions.append(flight_positions)
+    in_spline = options.takeoff is TakeoffMode.IN_SPLINE and options.position is PositionMode.CARDINAL
+    if flight_count > 0 and in_spline:
+        spline_positions, spline_speeds = _flight_arrays(points[: last_airborne + 1], options)
+        positions = [spline_positions]
+        speeds = spline_speeds[1:]
+    else:
+        positions = [_vertical_coefficients(points[0], points[1], climbing=True)]
+        if flight_count > 0:
+            flight_positions, speeds = _flight_arrays(flight, options)
+            positions.append(flight_positions)
+    kinds.extend([SegmentKind.FLIGHT] * max(flight_count, 0))
     if mission.lands:
         kinds.append(SegmentKind.LAND)
         positions.append(_vertical_coefficients(points[-1], points[-2], climbing=False))

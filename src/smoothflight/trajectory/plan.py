@@ -36,6 +36,14 @@ DEFAULT_ENDS = EndTangents.EXTRAPOLATE
 """Every command's ``--ends``: §8's extrapolated point, not §7's repeated one (docs/trajectory.md)."""
 
 
+class TakeoffMode(StrEnum):
+    """Where the takeoff's curve comes from: a vertical segment of its own, or the spline through
+    the ground start and the flight waypoints (the paper's Fig. 5, §7.1)."""
+
+    SEGMENT = "segment"
+    IN_SPLINE = "in-spline"
+
+
 class SpeedMode(StrEnum):
     """Speed schedule per segment (§5, §7.1, §8 Fig. 19)."""
 
@@ -56,10 +64,16 @@ class PlanOptions:
     alpha: float = CATMULL_ROM_ALPHA
     ends: EndTangents = DEFAULT_ENDS
     speed: SpeedMode = SpeedMode.RAMP
+    takeoff: TakeoffMode = TakeoffMode.SEGMENT
+    """SEGMENT: the takeoff is a vertical line of its own and the spline starts at its top;
+    IN_SPLINE: the ground start is the spline's first control point, so the takeoff bends towards
+    the first leg and the first leg's tangent leans up (with the polygon both are the same)."""
 
     def __post_init__(self) -> None:
         # Accept the enums' string values too, so options read from files compare by identity.
-        for name, kind in (("position", PositionMode), ("ends", EndTangents), ("speed", SpeedMode)):
+        for name, kind in (
+            ("position", PositionMode), ("ends", EndTangents), ("speed", SpeedMode), ("takeoff", TakeoffMode),
+        ):
             value = getattr(self, name)
             try:
                 object.__setattr__(self, name, kind(value))

@@ -45,6 +45,7 @@ def plan_to_dict(plan: Plan) -> dict:
             "alpha": options.alpha,
             "ends": options.ends.value,
             "speed": options.speed.value,
+            "takeoff": options.takeoff.value,
         },
         "segments": segments,
         "hover_times_s": list(plan.hover_times),
