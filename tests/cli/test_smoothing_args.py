@@ -97,3 +97,40 @@ def test_the_position_name_is_what_the_flag_reads_back(position, alpha):
     assert mode is position
     if position is PositionMode.CARDINAL:
         assert parsed_alpha == alpha
+
+
+def test_variant_paper_sets_all_three_and_a_single_flag_overrides_it():
+    from smoothflight.cli.smoothing_args import fsm_config_from_args, variant_from_args
+    from smoothflight.fsm import FsmConfig
+    from smoothflight.fsm.config import HeadingMode
+    from smoothflight.fsm.variant import VARIANTS, Variant
+    from smoothflight.trajectory.plan import TakeoffMode
+
+    assert variant_from_args(_parse()) == Variant()
+    paper = _parse("--variant", "paper")
+    assert variant_from_args(paper) == VARIANTS["paper"]
+    assert options_from_args(paper).takeoff is TakeoffMode.IN_SPLINE
+    assert fsm_config_from_args(paper, FsmConfig(ts_s=0.01)) == FsmConfig(
+        ts_s=0.01, heading=HeadingMode.PAPER, render=RenderMode.PAPER
+    )
+    assert render_mode_from_args(paper) is RenderMode.PAPER
+    mixed = _parse("--variant", "paper", "--render", "arc-length")
+    expected = Variant(HeadingMode.PAPER, TakeoffMode.IN_SPLINE, RenderMode.ARC_LENGTH)
+    assert variant_from_args(mixed) == expected
+    assert variant_from_args(_parse("--heading", "paper")) == Variant(heading=HeadingMode.PAPER)
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (("--variant", "papers"), "--variant: unknown value 'papers' (choose one of smoothflight, paper)"),
+        (("--heading", "step"), "--heading: unknown value 'step' (choose one of rate-limited, paper)"),
+        (("--takeoff", "spline"), "--takeoff: unknown value 'spline' (choose one of segment, in-spline)"),
+    ],
+)
+def test_a_bad_variant_flag_is_one_usage_error(argv, message):
+    from smoothflight.cli.smoothing_args import variant_from_args
+
+    with pytest.raises(UsageError) as caught:
+        variant_from_args(_parse(*argv))
+    assert str(caught.value) == message

@@ -42,7 +42,7 @@ def test_local_pool_and_dask_give_identical_metrics_csv(tmp_path):
 
     scenarios = load_suite(SUITE, EXAMPLES)
     expected = synthetic_metrics(RunSpec(scenarios["square-10"], "nn", 1))["E_psi"]
-    row = next(r for r in rows if r.startswith("square-10,nn,1,E_psi,"))
+    row = next(r for r in rows if r.startswith("smoothflight,square-10,nn,1,E_psi,"))
     assert float(row.rsplit(",", 1)[1]) == expected
 
 

@@ -39,11 +39,13 @@ def test_rows_follow_the_key_order_then_the_quantities():
     keys = [RunKey("square-10", "ss", 1), RunKey("line-1", "nn", 0)]
     records = {k: RunRecord(k, dict.fromkeys(QUANTITIES, 0.5), None, 0.0) for k in keys}
     lines = metrics_csv_text(keys, records).splitlines()
-    assert lines[0] == "scenario,config,seed,quantity,value"
+    assert lines[0] == "variant,scenario,config,seed,quantity,value"
     assert len(lines) == 1 + 2 * len(QUANTITIES)
-    assert lines[1] == "square-10,ss,1,E_x,0.5"
-    assert lines[1 + len(QUANTITIES)] == "line-1,nn,0,E_x,0.5"
-    assert [line.split(",")[3] for line in lines[1 : 1 + len(QUANTITIES)]] == list(QUANTITIES)
+    assert lines[1] == "smoothflight,square-10,ss,1,E_x,0.5"
+    assert lines[1 + len(QUANTITIES)] == "smoothflight,line-1,nn,0,E_x,0.5"
+    assert [line.split(",")[4] for line in lines[1 : 1 + len(QUANTITIES)]] == list(QUANTITIES)
+    named = metrics_csv_text(keys, records, "heading=paper").splitlines()
+    assert named[1] == "heading=paper,square-10,ss,1,E_x,0.5"
 
 
 def test_table_means_and_spreads_over_seeds():
@@ -69,9 +71,13 @@ def test_a_missing_quantity_is_refused():
     ("text", "message"),
     [
         ("a,b\n", "line 1: the header"),
-        ("scenario,config,seed,quantity,value\nline-1,nn,x,E_x,1.0\n", "line 2: expected"),
-        ("scenario,config,seed,quantity,value\nline-1,nn,0,E_x\n", "line 2: expected"),
-        ("scenario,config,seed,quantity,value\nline-1,nn,0,E_x,inf\n", "line 2: value must be finite"),
+        ("scenario,config,seed,quantity,value\nline-1,nn,0,E_x,1.0\n", "line 1: the header"),
+        ("variant,scenario,config,seed,quantity,value\npaper,line-1,nn,x,E_x,1.0\n", "line 2: expected"),
+        ("variant,scenario,config,seed,quantity,value\npaper,line-1,nn,0,E_x\n", "line 2: expected"),
+        (
+            "variant,scenario,config,seed,quantity,value\npaper,line-1,nn,0,E_x,inf\n",
+            "line 2: value must be finite",
+        ),
     ],
 )
 def test_malformed_files_name_the_line(tmp_path, text, message):

@@ -20,7 +20,8 @@ def test_json_holds_segments_and_totals():
     assert data["total_length_m"] == pytest.approx(plan.total_length_m, rel=1e-15)
     assert data["total_time_s"] == pytest.approx(plan.total_time_s, rel=1e-15)
     options = {
-        "position": "catmull-rom", "alpha": 0.5, "ends": "extrapolate", "speed": "hermite", "takeoff": "segment",
+        "position": "catmull-rom", "alpha": 0.5, "ends": "extrapolate", "speed": "hermite",
+        "takeoff": "segment",
     }
     assert data["options"] == options
     assert len(data["segments"]) == plan.n

@@ -63,9 +63,9 @@ class Table1Row:
 
 
 def circle_points(count: int = POINTS, radius_m: float = RADIUS_M) -> np.ndarray:
-    """(count + 1, 3) points r (cos k°, sin k°, 0) for k = 0 … count − 1, closed back to the first
-    (as ``examples/circle-360.yaml``, whose points are these floats)."""
-    angles = [math.radians(k * 360.0 / count) for k in range(count)]
+    """(count + 1, 3) points r (cos θ_k, sin θ_k, 0), θ_k = 2πk / count for k = 0 … count − 1,
+    closed back to the first (``examples/circle-360.yaml``'s points, float for float)."""
+    angles = [k * 2.0 * math.pi / count for k in range(count)]
     points = [(radius_m * math.cos(a), radius_m * math.sin(a), 0.0) for a in angles]
     return np.array(points + points[:1])
 
@@ -129,13 +129,9 @@ def table1_rows(count: int = POINTS, radius_m: float = RADIUS_M) -> tuple[Table1
 
 
 def matching_digits(a: float, b: float) -> int:
-    """How many leading significant decimal digits ``a`` and ``b`` share (17 at most)."""
-    left, right = f"{a:.16e}", f"{b:.16e}"
-    if left[-4:] != right[-4:]:
-        return 0
-    digits = 0
-    for x, y in zip(left[:18].replace(".", ""), right[:18].replace(".", ""), strict=True):
-        if x != y:
-            break
-        digits += 1
-    return digits
+    """How many significant decimal digits ``a`` and ``b`` agree to: the largest k ≤ 17 for which
+    both round to the same k significant digits (0 when not even the first agrees)."""
+    for digits in range(17, 0, -1):
+        if f"{a:.{digits - 1}e}" == f"{b:.{digits - 1}e}":
+            return digits
+    return 0
