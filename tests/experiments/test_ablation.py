@@ -112,7 +112,8 @@ def test_a_flipped_comparison_reports_both_paired_differences_and_the_effect(tmp
     noise = r" ± [0-9.e+-]+°"
     line = (
         re.escape(f"- E_ψ: sn @ square-10 − nn @ square-10 = {before:+.3g}") + noise
-        + re.escape(f" (fails) → {after:+.3g}") + noise + re.escape(f" (holds); effect {after - before:+.3g}°")
+        + re.escape(f" (fails) → {after:+.3g}") + noise
+        + re.escape(f" (holds); effect {after - before:+.3g}°")
     )
     assert re.search(line, text)
 
