@@ -23,12 +23,13 @@ def test_help_describes_the_command(capsys, command, words):
     assert done.value.code == 0 and out.startswith(f"usage: smoothflight {command} ") and words in out
 
 
-def test_check_flies_each_configuration_and_prints_the_totals(capsys):
-    assert main(["check", HOVER, "--seeds", "1", "--workers", "1"]) == 0
+def test_check_flies_each_configuration_and_variant_and_prints_the_totals(capsys):
+    assert main(["check", HOVER, "--seeds", "1", "--workers", "1", "--variants", "smoothflight,paper"]) == 0
     lines = capsys.readouterr().out.splitlines()
-    assert [line.split()[:2] for line in lines[:-1]] == [["hover", name] for name in CONFIGURATIONS]
+    expected = [["hover", name, variant] for variant in ("smoothflight", "paper") for name in CONFIGURATIONS]
+    assert [line.split()[:3] for line in lines[:-1]] == expected
     assert all(line.endswith(" ok") for line in lines[:-1])
-    assert lines[-1].startswith(f"{len(CONFIGURATIONS)} flights, 0 failed, ")
+    assert lines[-1].startswith(f"{2 * len(CONFIGURATIONS)} flights, 0 failed, ")
 
 
 def test_faults_lists_the_cases_and_flies_one(tmp_path, capsys):
@@ -53,6 +54,11 @@ def test_faults_lists_the_cases_and_flies_one(tmp_path, capsys):
         (["faults", "--seeds", "0"], "--seeds: must be an integer >= 1, got 0"),
         (["check", "--workers", "x"], "--workers: must be an integer >= 1, got 'x'"),
         (["check", "/no/such.yaml"], "/no/such.yaml: no such file"),
+        (
+            ["check", "--variants", "paper,sideways"],
+            "--variants: unknown variant 'sideways' (choose all or some of smoothflight, heading, takeoff, "
+            "render, paper)",
+        ),
         (["faults", "/no/such.yaml"], "/no/such.yaml: no such file"),
     ],
 )
