@@ -339,7 +339,8 @@ CLAIMS = (
         lambda t, s: _pairs(t, s, (("nr", "sr"),), (XY, VXY)),
         context="Here the takeoff is a segment of its own (trajectory.build), so the spline starts at the "
         "hover waypoint and its first tangent, repeated or extrapolated, lies along the line: the smooth "
-        "line is straight and nr and sr fly the same path.",
+        "line is straight and nr and sr fly the same path. With the ground start in the spline "
+        "(--takeoff in-spline, as the paper) the first leg bends and the claim is tested for real.",
     ),
     Claim(
         "C5",
@@ -377,7 +378,7 @@ CLAIMS = (
         judge=_yaw_judge,
         context="The FSM's heading reference turns at most yaw_rate_limit_rad_s (45°/s, fsm.config), so a "
         "corner of a non-smooth square is a rate-limited turn of ψ_fsm, never a step the yaw loop must "
-        "absorb.",
+        "absorb; --heading paper gives the paper's step.",
     ),
     Claim(
         "C9",

@@ -29,6 +29,8 @@ __all__ = [
     "Table1Row",
     "circle_points",
     "matching_digits",
+    "path_row",
+    "periodic_coefficients",
     "table1_rows",
 ]
 
@@ -104,7 +106,8 @@ def _bounds(coefficients: np.ndarray, radius_m: float) -> tuple[float, bool]:
     return outside, bool(np.all(cross >= -1e-12 * scale) and np.all(corners >= -1e-12 * scale))
 
 
-def _row(path: str, ends: str, coefficients: np.ndarray, radius_m: float) -> Table1Row:
+def path_row(path: str, ends: str, coefficients: np.ndarray, radius_m: float = RADIUS_M) -> Table1Row:
+    """The row of the path with these (n, 4, 3) piece coefficients."""
     quartics = speed_norm_quartic(coefficients)
     quad_m = math.fsum(_quad_length(quartics[:, i]) for i in range(quartics.shape[1]))
     outside, convex = _bounds(coefficients, radius_m)
@@ -115,16 +118,16 @@ def table1_rows(count: int = POINTS, radius_m: float = RADIUS_M) -> tuple[Table1
     """Catmull-Rom under the three end conditions, then the straight-segment path."""
     points = circle_points(count, radius_m)
     return (
-        _row("Catmull-Rom", "periodic", periodic_coefficients(points), radius_m),
-        _row(
+        path_row("Catmull-Rom", "periodic", periodic_coefficients(points), radius_m),
+        path_row(
             "Catmull-Rom", "repeated",
             cardinal_coefficients(points, CATMULL_ROM_ALPHA, EndTangents.REPEAT), radius_m,
         ),
-        _row(
+        path_row(
             "Catmull-Rom", "extrapolated",
             cardinal_coefficients(points, CATMULL_ROM_ALPHA, EndTangents.EXTRAPOLATE), radius_m,
         ),
-        _row("straight segments", "—", linear_coefficients(points), radius_m),
+        path_row("straight segments", "—", linear_coefficients(points), radius_m),
     )
 
 
