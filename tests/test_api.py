@@ -72,6 +72,8 @@ def test_plan_names_the_smoothing_as_the_command_line_does():
         (lambda: sf.fly(sf.example("hover"), wind=-1.0), "wind: must be a finite speed >= 0"),
         (lambda: sf.campaign(suite="full"), "unknown suite 'full'"),
         (lambda: sf.campaign(workers=0), "workers: must be at least 1"),
+        (lambda: sf.fly(sf.example("hover"), variant="papers"), "variant: unknown variant 'papers'"),
+        (lambda: sf.campaign(variant="x"), "variant: unknown variant 'x'"),
         (lambda: sf.trim(40.0), "speed must be within"),
     ],
 )
@@ -86,6 +88,20 @@ def test_a_plan_flown_under_another_configuration_is_refused():
     expected = "config: 'nn' flies straight lines, step speed; the plan has cardinal"
     with pytest.raises(ApiError, match=expected):
         sf.fly(plan, config="nn")
+
+
+def test_fly_flies_the_papers_variant_as_the_simulator_does():
+    from smoothflight.fsm import FsmConfig
+    from smoothflight.fsm.variant import VARIANTS
+
+    paper = VARIANTS["paper"]
+    path = sf.example("line-5")
+    plan = build_plan(load_mission(path), paper.plan_options(configuration("sr").options()))
+    reference = sim_fly(plan, SimSettings(seed=1, fsm=paper.fsm_config(FsmConfig())))
+    flight = sf.fly(path, config="sr", seed=1, variant="paper")
+    assert np.array_equal(flight.log.data, reference.log.data) and flight.log.meta["variant"] == "paper"
+    with pytest.raises(ApiError, match="variant: 'paper' takes off in-spline; the plan's takeoff is segment"):
+        sf.fly(sf.plan(path), variant="paper")
 
 
 def test_fly_gives_the_simulators_flight_bit_for_bit_from_a_plan_a_mission_or_a_path():
@@ -116,4 +132,5 @@ def test_campaign_runs_the_suite_into_its_folder(tmp_path, monkeypatch):
         (s, c, 0) for s in quick.scenarios for c in quick.configs
     ]
     rows = (tmp_path / "q" / "metrics.csv").read_text().splitlines()
-    assert rows[0] == "scenario,config,seed,quantity,value" and rows[1].startswith("line-3,nn,0,")
+    assert rows[0] == "variant,scenario,config,seed,quantity,value"
+    assert rows[1].startswith("smoothflight,line-3,nn,0,")

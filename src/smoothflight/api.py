@@ -14,8 +14,10 @@ from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 
-from smoothflight.errors import SmoothflightError
+from smoothflight.errors import SmoothflightError, UnknownNameError
 from smoothflight.formats import load_mission
+from smoothflight.fsm import FsmConfig
+from smoothflight.fsm.variant import Variant, variant_by_name
 from smoothflight.mission import Mission, check_turns
 from smoothflight.plant.trim import TrimPoint
 from smoothflight.sim.configurations import CATMULL_ROM_ALPHA, configuration
@@ -110,10 +112,22 @@ def _smoothing(options: PlanOptions) -> str:
     return f"{shape}, {options.speed.value} speed"
 
 
-def _plan_for(what: Plan | Mission | str | Path, config: str | None) -> Plan:
+def _variant(name: str) -> Variant:
+    try:
+        return variant_by_name(name)
+    except UnknownNameError as error:
+        raise ApiError(f"variant: {error}") from None
+
+
+def _plan_for(what: Plan | Mission | str | Path, config: str | None, variant: Variant) -> Plan:
     if not isinstance(what, Plan):
         options = configuration(config).options() if config is not None else plan_options()
-        return flyable_plan(_mission(what), options)
+        return flyable_plan(_mission(what), variant.plan_options(options))
+    if what.options.takeoff is not variant.takeoff:
+        raise ApiError(
+            f"variant: {variant.name!r} takes off {variant.takeoff.value}; the plan's takeoff is "
+            f"{what.options.takeoff.value}"
+        )
     if config is not None:
         wanted, given = configuration(config).options(what.options.ends), what.options
         if (wanted.position, wanted.speed) != (given.position, given.speed) or (
@@ -132,20 +146,27 @@ def fly(
     params: str | Path | None = None,
     gains: str | Path | None = None,
     vehicle: Vehicle | None = None,
+    variant: str = "smoothflight",
 ) -> Flight:
     """Fly a plan, a mission or a mission file on the X-Cell model in the paper's turning wind of
     ``wind`` m/s seeded by ``seed``, as ``smoothflight fly`` does. ``config`` names a §7.1
     configuration (nn, nr, sn, sr, ss): it smooths a mission, and a plan must have been smoothed
     that way. ``params`` and ``gains`` (files) or ``vehicle`` (:func:`load_vehicle`) fly another
-    vehicle; ``estimator="ekf"`` flies on the Kalman filter's estimate."""
+    vehicle; ``estimator="ekf"`` flies on the Kalman filter's estimate; ``variant="paper"`` flies the
+    paper's heading, takeoff and rendering (``fsm.variant``)."""
     if vehicle is not None and (params is not None or gains is not None):
         raise ApiError("vehicle: give either vehicle or params and gains, not both")
     if estimator not in ESTIMATORS:
         choices = ", ".join(ESTIMATORS)
         raise ApiError(f"estimator: unknown estimator {estimator!r} (choose one of {choices})")
     chosen = vehicle if vehicle is not None else load_vehicle(params, gains)
-    settings = SimSettings(wind_mps=wind, seed=seed, estimator=EstimatorSettings(EstimatorKind(estimator)))
-    flown = fly_plan(_plan_for(what, config), settings, autopilot=chosen.autopilot, params=chosen.params)
+    flown_variant = _variant(variant)
+    settings = SimSettings(
+        wind_mps=wind, seed=seed, estimator=EstimatorSettings(EstimatorKind(estimator)),
+        fsm=flown_variant.fsm_config(FsmConfig()),
+    )
+    plan = _plan_for(what, config, flown_variant)
+    flown = fly_plan(plan, settings, autopilot=chosen.autopilot, params=chosen.params)
     return Flight(flown)
 
 
@@ -169,10 +190,12 @@ def campaign(
     params: str | Path | None = None,
     gains: str | Path | None = None,
     examples: str | Path | None = None,
+    variant: str = "smoothflight",
 ):
     """Fly a §7 campaign and write metrics.csv, the figures and the reports into ``out``, as
     ``smoothflight campaign`` does; returns its ``CampaignOutcome`` (records, table, claims).
-    ``dask`` is a scheduler address (needs the ``smoothflight[dask]`` extra)."""
+    ``dask`` is a scheduler address (needs the ``smoothflight[dask]`` extra); ``variant`` as for
+    :func:`fly`."""
     from smoothflight.experiments.campaign import CampaignOptions, run_campaign
     from smoothflight.experiments.runner import DaskCluster, LocalPool, default_workers
     from smoothflight.experiments.scenarios import default_examples_dir, suite_by_name
@@ -195,5 +218,6 @@ def campaign(
         PlanOptions(ends=ends).ends,  # type: ignore[arg-type]  # PlanOptions takes a mode's name and refuses an unknown one
         estimator,
         load_vehicle(params, gains),
+        _variant(variant),
     )
     return run_campaign(options)
