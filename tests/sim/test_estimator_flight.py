@@ -345,4 +345,4 @@ def test_a_campaign_run_on_the_estimate_reports_the_estimation_quantities():
     assert record.metrics["Ehat_psi"] == estimated.E_hat["psi"]
     assert record.metrics["E_x"] == flight_metrics(log).E["x"]
     rows = metrics_csv_text([on_x_hat.key], {on_x_hat.key: record}).splitlines()[1:]
-    assert [row.split(",")[3] for row in rows] == list(QUANTITIES + ESTIMATE_QUANTITIES)
+    assert [row.split(",")[4] for row in rows] == list(QUANTITIES + ESTIMATE_QUANTITIES)
