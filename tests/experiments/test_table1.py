@@ -87,4 +87,4 @@ def test_the_command_prints_every_row_and_the_finding(rows, capsys):
         assert f"{row.gauss_legendre_m:.13f}" in out and f"{row.quad_m:.13f}" in out
     assert f"{TWO_PI_R:.13f}" in out and "62.8318530735243" in out
     words = " ".join(out.split())
-    assert "shares 10 digits with 2πr and at most 8 with any path here (Catmull-Rom, periodic)" in words
+    assert "agrees with 2πr to 10 digits and at most 8 with any path here (Catmull-Rom, periodic)" in words

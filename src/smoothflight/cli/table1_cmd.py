@@ -68,13 +68,13 @@ def table1_text() -> str:
         f"{'paper: parallelogram':<32} {PAPER_PARALLELOGRAM_M:>19.13f} {blank:>19} "
         f"{PAPER_PARALLELOGRAM_M - real:>+10.2e}",
         f"{'paper: real (2πr)':<32} {PAPER_REAL_M:>19.13f} {blank:>19} {PAPER_REAL_M - real:>+10.2e}",
-        "dig: leading significant digits shared with the paper's Gauss-Legendre 62.8318530735243; "
-        "in disc: |p(u)| ≤ r everywhere; convex: turns one way only",
+        "dig: significant digits to which it rounds as the paper's Gauss-Legendre 62.8318530735243; "
+        "in disc: |p(u)| ≤ r; convex: turns one way only",
     ]
     best = max(rows, key=lambda row: matching_digits(row.gauss_legendre_m, paper))
     periodic, repeated, extrapolated = rows[0], rows[1], rows[2]
     findings = [
-        f"The paper's Gauss-Legendre figure shares {matching_digits(real, paper)} digits with 2πr and "
+        f"The paper's Gauss-Legendre figure agrees with 2πr to {matching_digits(real, paper)} digits and "
         f"at most {matching_digits(best.gauss_legendre_m, paper)} with any path here ({best.path}, "
         f"{best.ends}); its real figure is 2πr to {matching_digits(real, PAPER_REAL_M)} digits.",
         f"It lies {paper - real:.2e} m above 2πr. The periodic Catmull-Rom spline stays in the disc "
