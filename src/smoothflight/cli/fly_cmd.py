@@ -45,6 +45,8 @@ from smoothflight.sim.plot import write_flight_plot
 from smoothflight.trajectory.feasibility import flyable_plan
 from smoothflight.trajectory.plan import PlanOptions
 from smoothflight.trajectory.render import sample_plan
+from smoothflight.view.page import mission_marks, write_page
+from smoothflight.view.track import track_from_log
 
 LOG_SUFFIXES = (".csv", ".npz")
 ANGLE_KEYS = frozenset({"phi", "theta", "psi"})
@@ -87,6 +89,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--log", metavar="FILE", help="write the flight log (.csv, or compressed .npz)")
     parser.add_argument(
         "--plot", metavar="FILE.png", help="plot path, altitude, speeds, attitude, inputs, states"
+    )
+    parser.add_argument(
+        "--view", metavar="FILE.html",
+        help="write the interactive page of the flight (as smoothflight view draws a log)",
     )
     parser.add_argument(
         "--geojson",
@@ -168,7 +174,8 @@ def run(args: argparse.Namespace) -> int:
     options = plan_options(args)
     _output_path("--log", args.log, LOG_SUFFIXES)
     fmt = plot_format(args.plot) if args.plot else ""
-    for output in (args.log, args.plot, args.geojson):
+    _output_path("--view", args.view, (".html",))
+    for output in (args.log, args.plot, args.geojson, args.view):
         if output:
             require_folder(output)
     settings = SimSettings(
@@ -196,6 +203,9 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         waypoints = np.array([w.position for w in mission.waypoints])
         atomic_save(args.plot, lambda handle: write_flight_plot(flight.log, handle, fmt, waypoints))
+    if args.view:
+        track = track_from_log(flight.log, f"{mission.name} {flight.log.meta['configuration']}", mission)
+        write_page(args.view, [track], mission_marks([track]))
     result = summary(flight)
     if args.json:
         print(json.dumps(result, indent=2))

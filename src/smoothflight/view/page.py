@@ -1,0 +1,103 @@
+"""The viewer's page: one self-contained HTML file (plotly.js inlined; no CDN, no server) with a
+header per track (``Track.header``) above the figure of ``view.figure``.
+
+The page keeps ``window.smoothflightView`` current: the slider step shown (``step``, ``time_s``),
+each vehicle marker's position as drawn (``markers_ned_m``: north, east, down in m, read back
+from the 3-D traces) and whether an animation is running. Plotly draws and animates everything;
+the script only reads its state.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+from collections.abc import Sequence
+from pathlib import Path
+
+from smoothflight.atomic import atomic_write_text
+from smoothflight.view.figure import TRACK_COLOURS, view_figure
+from smoothflight.view.track import Marks, Track
+
+__all__ = ["DIV_ID", "mission_marks", "page_html", "write_page"]
+
+DIV_ID = "flight"
+STYLE = """body{font-family:sans-serif;margin:6px 12px;font-size:13px}
+h1{font-size:17px;margin:2px 0 4px}.track{margin:1px 0}.swatch{display:inline-block;width:12px;height:12px;
+margin-right:5px;vertical-align:middle}.track p{margin:0 0 0 17px;color:#333}.note{color:#555}"""
+
+STATE_SCRIPT = """(function () {
+  var gd = document.getElementById(%(div)s);
+  var markers = %(markers)s, times = %(times)s;
+  var state = window.smoothflightView = {step: 0, time_s: times[0], markers_ned_m: [], playing: false,
+                                         labels: %(labels)s, step_times_s: times};
+  function read() {
+    state.markers_ned_m = markers.map(function (k) {
+      var trace = gd.data[k];
+      return [trace.y[0], trace.x[0], -trace.z[0]];
+    });
+  }
+  gd.on('plotly_animatingframe', function (event) {
+    state.step = Number(event.name); state.time_s = times[state.step]; state.playing = true; read();
+  });
+  gd.on('plotly_animated', function () { state.playing = false; read(); });
+  gd.on('plotly_animationinterrupted', function () { state.playing = false; read(); });
+  read();
+})();"""
+
+
+def _header(tracks: Sequence[Track], notes: Sequence[str]) -> str:
+    parts = [f"<h1>smoothflight view: {html.escape(', '.join(t.label for t in tracks))}</h1>"]
+    for k, track in enumerate(tracks):
+        colour = TRACK_COLOURS[k % len(TRACK_COLOURS)]
+        lines = "".join(f"<p>{html.escape(line)}</p>" for line in track.header)
+        parts.append(
+            f'<div class="track"><span class="swatch" style="background:{colour}"></span>'
+            f"<b>{html.escape(track.label)}</b>{lines}</div>"
+        )
+    parts += [f'<p class="note">{html.escape(note)}</p>' for note in notes]
+    return "\n".join(parts)
+
+
+def page_html(
+    tracks: Sequence[Track], marks: Sequence[tuple[str, Marks]] = (), notes: Sequence[str] = ()
+) -> str:
+    """The page of ``tracks`` (overlaid), with the waypoints of ``marks`` and extra header lines."""
+    view = view_figure(tracks, marks)
+    body = view.figure.to_html(
+        full_html=False,
+        include_plotlyjs=True,
+        div_id=DIV_ID,
+        auto_play=False,
+        config={"responsive": True, "displaylogo": False},
+    )
+    script = STATE_SCRIPT % {
+        "div": json.dumps(DIV_ID),
+        "markers": json.dumps(list(view.marker_traces)),
+        "times": json.dumps(list(view.step_times_s)),
+        "labels": json.dumps(list(view.labels)),
+    }
+    title = html.escape("smoothflight view: " + ", ".join(t.label for t in tracks))
+    return (
+        '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+        f"<title>{title}</title><style>{STYLE}</style></head><body>\n"
+        f"{_header(tracks, notes)}\n{body}\n<script>{script}</script>\n</body></html>\n"
+    )
+
+
+def write_page(
+    path: str | Path,
+    tracks: Sequence[Track],
+    marks: Sequence[tuple[str, Marks]] = (),
+    notes: Sequence[str] = (),
+) -> None:
+    """Write the page of ``tracks`` to ``path`` atomically."""
+    atomic_write_text(Path(path), page_html(tracks, marks, notes))
+
+
+def mission_marks(tracks: Sequence[Track]) -> list[tuple[str, Marks]]:
+    """The waypoints to draw: those of each distinct mission among ``tracks``, once."""
+    marks: list[tuple[str, Marks]] = []
+    for track in tracks:
+        if track.marks is not None and track.mission not in (name for name, _ in marks):
+            marks.append((track.mission, track.marks))
+    return marks
