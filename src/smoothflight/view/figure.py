@@ -27,6 +27,7 @@ __all__ = [
     "MAX_STEPS",
     "TIME_PLOTS",
     "ViewFigure",
+    "cursors",
     "drawn_rows",
     "enu",
     "step_rows",
@@ -42,6 +43,9 @@ DISPLAY_DECIMALS = 3
 TRIAD_SHARE = 0.04
 """Body-axes triad length as a share of the path's largest extent (at least ``TRIAD_MIN_M``)."""
 TRIAD_MIN_M = 1.0
+FIGURE_HEIGHT_PX = 860
+PLAY_FRAME_MS = 100
+"""The play button's pace: a frame every 0.1 s (the browser may take longer to draw one)."""
 MIN_HEIGHT_SHARE = 0.3
 """The 3-D view's height is at least this share of its width (the altitude axis is then stretched)."""
 TIME_PLOTS = ("error", "altitude", "speed", "attitude", "inputs", "rotor", "state")
@@ -74,6 +78,7 @@ STATE_COLOURS = (
     "#aec7e8",
     "#98df8a",
 )
+OTHER_STATE_COLOURS = ("#fdb462", "#80b1d3", "#b3de69", "#fccde5", "#bebada", "#ffffb3", "#8dd3c7", "#fb8072")
 ANGLES = ("φ", "θ", "ψ")
 INPUTS = ("δ_col", "δ_lon", "δ_lat", "δ_ped", "δ_t")
 FSM_ORDER = (
@@ -93,10 +98,12 @@ FSM_ORDER = (
 
 @dataclass(frozen=True)
 class ViewFigure:
-    """The figure, and what the page's script needs: the vehicle markers' trace indices, the
-    slider steps' times (s) and the markers' NED positions (m) at each step, per track."""
+    """The 3-D figure (with the slider and its frames) and the time plots, and what the page's
+    script needs: the vehicle markers' trace indices, the slider steps' times (s) and the
+    markers' NED positions (m) at each step, per track."""
 
-    figure: go.Figure
+    scene: go.Figure
+    timeline: go.Figure
     marker_traces: tuple[int, ...]
     step_times_s: tuple[float, ...]
     markers_ned_m: tuple[tuple[tuple[float, float, float], ...], ...]
@@ -269,34 +276,26 @@ def _time_trace(
 
 
 def _state_colours(tracks: Sequence[Track]) -> dict[str, str]:
-    names = [s for s in FSM_ORDER if any(b.state == s for t in tracks for b in t.bands)]
-    names += sorted({b.state for t in tracks for b in t.bands} - set(names))
-    fixed = {s: STATE_COLOURS[k] for k, s in enumerate(FSM_ORDER)}
-    return {
-        s: fixed.get(s, STATE_COLOURS[(k + len(FSM_ORDER)) % len(STATE_COLOURS)]) for k, s in enumerate(names)
-    }
+    """The FSM's states in their fixed colours and order, then any other state names (a
+    telemetry log's modes) in colours of their own."""
+    seen = {b.state for t in tracks for b in t.bands}
+    fixed = {s: STATE_COLOURS[k] for k, s in enumerate(FSM_ORDER) if s in seen}
+    others = sorted(seen - set(fixed))
+    return fixed | {s: OTHER_STATE_COLOURS[k % len(OTHER_STATE_COLOURS)] for k, s in enumerate(others)}
 
 
 def view_figure(tracks: Sequence[Track], marks: Sequence[tuple[str, Marks]] = ()) -> ViewFigure:
     """The figure of ``tracks`` with the waypoints of ``marks`` (mission name, waypoints)."""
-    rows_n = len(TIME_PLOTS)
-    figure = make_subplots(
-        rows=rows_n,
-        cols=2,
-        column_widths=[0.44, 0.56],
-        horizontal_spacing=0.07,
-        vertical_spacing=0.018,
-        specs=[[{"type": "scene", "rowspan": rows_n}, {"type": "xy"}]]
-        + [[None, {"type": "xy"}]] * (rows_n - 1),
-    )
+    scene = go.Figure()
+    timeline = make_subplots(rows=len(TIME_PLOTS), cols=1, shared_xaxes=True, vertical_spacing=0.018)
     row_of = {name: k + 1 for k, name in enumerate(TIME_PLOTS)}
     n = len(tracks)
     low, high = _extent(tracks, [m for _, m in marks])
     triad_m = max(TRIAD_MIN_M, TRIAD_SHARE * float(np.max(high - low)))
-    figure.add_trace(_ground(low, high), row=1, col=1)
+    scene.add_trace(_ground(low, high))
     for mission, waypoints in marks:
         for trace in _waypoint_traces(waypoints, mission):
-            figure.add_trace(trace, row=1, col=1)
+            scene.add_trace(trace)
     marker_traces: list[int] = []
     triad_traces: list[int] = []
     t_end = max(float(track.t_s[-1]) for track in tracks)
@@ -311,7 +310,7 @@ def view_figure(tracks: Sequence[Track], marks: Sequence[tuple[str, Marks]] = ()
         group = f"track{k}"
         rows = drawn_rows(len(track.t_s))
         path = enu(track.position_ned_m[rows])
-        figure.add_trace(
+        scene.add_trace(
             go.Scatter3d(
                 x=_f32(path[:, 0]),
                 y=_f32(path[:, 1]),
@@ -324,12 +323,10 @@ def view_figure(tracks: Sequence[Track], marks: Sequence[tuple[str, Marks]] = ()
                 hovertemplate="east %{x:.2f} m<br>north %{y:.2f} m<br>alt %{z:.2f} m<br>t %{customdata:.2f} s"
                 f"<extra>{track.label} flown</extra>",
             ),
-            row=1,
-            col=1,
         )
         if track.reference_ned_m is not None:
             ref = enu(track.reference_ned_m[rows])
-            figure.add_trace(
+            scene.add_trace(
                 go.Scatter3d(
                     x=_f32(ref[:, 0]),
                     y=_f32(ref[:, 1]),
@@ -342,12 +339,10 @@ def view_figure(tracks: Sequence[Track], marks: Sequence[tuple[str, Marks]] = ()
                     hovertemplate="east %{x:.2f} m<br>north %{y:.2f} m<br>alt %{z:.2f} m"
                     f"<extra>{track.label} x_fsm</extra>",
                 ),
-                row=1,
-                col=1,
             )
         first = step_rows(track.t_s, step_times[:1])[0]
-        marker_traces.append(len(figure.data))
-        figure.add_trace(
+        marker_traces.append(len(scene.data))
+        scene.add_trace(
             go.Scatter3d(
                 **{k: v for k, v in _marker(track.position_ned_m[first]).items() if k != "type"},
                 mode="markers",
@@ -358,14 +353,12 @@ def view_figure(tracks: Sequence[Track], marks: Sequence[tuple[str, Marks]] = ()
                 hovertemplate="vehicle<br>east %{x:.3f} m<br>north %{y:.3f} m<br>alt %{z:.3f} m"
                 f"<extra>{track.label}</extra>",
             ),
-            row=1,
-            col=1,
         )
         for axis, segment in enumerate(
             _triad(track.position_ned_m[first], track.attitude_rad[first], triad_m)
         ):
-            triad_traces.append(len(figure.data))
-            figure.add_trace(
+            triad_traces.append(len(scene.data))
+            scene.add_trace(
                 go.Scatter3d(
                     **{k: v for k, v in segment.items() if k != "type"},
                     mode="lines",
@@ -375,17 +368,17 @@ def view_figure(tracks: Sequence[Track], marks: Sequence[tuple[str, Marks]] = ()
                     line={"color": AXIS_COLOURS[axis], "width": 6},
                     hoverinfo="skip",
                 ),
-                row=1,
-                col=1,
             )
-        _add_time_traces(figure, track, k, n, rows, row_of)
-    _add_limits(figure, t_start, t_end, row_of["inputs"])
-    _add_bands(figure, tracks, row_of["state"])
-    frames, markers = _frames(tracks, step_times, marker_traces, triad_traces, triad_m, row_of)
-    figure.frames = frames
-    _layout(figure, step_times, low, high, row_of, t_start, t_end)
+        _add_time_traces(timeline, track, k, n, rows, row_of)
+    _add_limits(timeline, t_start, t_end, row_of["inputs"])
+    _add_bands(timeline, tracks, row_of["state"])
+    frames, markers = _frames(tracks, step_times, marker_traces, triad_traces, triad_m)
+    scene.frames = frames
+    _scene_layout(scene, step_times, low, high)
+    _timeline_layout(timeline, row_of, float(step_times[0]), t_start, t_end)
     return ViewFigure(
-        figure,
+        scene,
+        timeline,
         tuple(marker_traces),
         tuple(float(t) for t in step_times),
         markers,
@@ -414,7 +407,7 @@ def _add_time_traces(
         figure.add_trace(
             _time_trace(track, rows, values, name, unit, c, dash or d, group or name, legend, width),
             row=row_of[plot],
-            col=2,
+            col=1,
         )
 
     if track.error_m is not None:
@@ -458,7 +451,7 @@ def _add_time_traces(
                 hoverinfo="skip",
             ),
             row=row_of["altitude"],
-            col=2,
+            col=1,
         )
 
 
@@ -473,7 +466,7 @@ def _add_limits(figure: go.Figure, t0: float, t1: float, row: int) -> None:
             hovertemplate="limit %{y:.0f}<extra></extra>",
         ),
         row=row,
-        col=2,
+        col=1,
     )
 
 
@@ -496,7 +489,7 @@ def _add_bands(figure: go.Figure, tracks: Sequence[Track], row: int) -> None:
                 "<extra>%{y}</extra>",
             ),
             row=row,
-            col=2,
+            col=1,
         )
 
 
@@ -513,11 +506,12 @@ def _aspect(low: np.ndarray, high: np.ndarray) -> dict[str, float]:
 
 
 def _axis(name: str, row: int) -> str:
-    """Plotly's axis id of time plot ``row`` (the scene is the first subplot: xy axes start at x)."""
+    """Plotly's axis id of time plot ``row``."""
     return name if row == 1 else f"{name}{row}"
 
 
-def _cursors(t: float, row_of: dict[str, int]) -> list[dict]:
+def cursors(t: float, plots: int) -> list[dict]:
+    """The time cursor: a vertical line at ``t`` across each of the ``plots`` time plots."""
     return [
         {
             "type": "line",
@@ -529,7 +523,7 @@ def _cursors(t: float, row_of: dict[str, int]) -> list[dict]:
             "y1": 1,
             "line": {"color": "black", "width": 1},
         }
-        for row in row_of.values()
+        for row in range(1, plots + 1)
     ]
 
 
@@ -539,11 +533,11 @@ def _frames(
     marker_traces: list[int],
     triad_traces: list[int],
     triad_m: float,
-    row_of: dict[str, int],
 ) -> tuple[list[go.Frame], tuple[tuple[tuple[float, float, float], ...], ...]]:
-    indices = [track_rows for track_rows in (step_rows(track.t_s, step_times) for track in tracks)]
+    """One frame per slider step: each track's marker and triad at its sample in force."""
+    indices = [step_rows(track.t_s, step_times) for track in tracks]
     frames, markers = [], []
-    for j, t in enumerate(step_times):
+    for j in range(len(step_times)):
         data: list[dict] = []
         traces: list[int] = []
         at_step = []
@@ -555,35 +549,28 @@ def _frames(
             traces.extend(triad_traces[3 * k : 3 * k + 3])
             at_step.append(tuple(round(float(v), DISPLAY_DECIMALS) for v in track.position_ned_m[row]))
         markers.append(tuple(at_step))
-        frames.append(
-            go.Frame(name=str(j), data=data, traces=traces, layout={"shapes": _cursors(float(t), row_of)})
-        )
+        frames.append(go.Frame(name=str(j), data=data, traces=traces))
     return frames, tuple(zip(*markers, strict=True))
 
 
-def _layout(
-    figure: go.Figure,
-    step_times: np.ndarray,
-    low: np.ndarray,
-    high: np.ndarray,
-    row_of: dict[str, int],
-    t0: float,
-    t1: float,
-) -> None:
+def _scene_layout(figure: go.Figure, step_times: np.ndarray, low: np.ndarray, high: np.ndarray) -> None:
     animate = {"mode": "immediate", "frame": {"duration": 0, "redraw": True}, "transition": {"duration": 0}}
+    play = {
+        "mode": "immediate",
+        "fromcurrent": True,
+        "frame": {"duration": PLAY_FRAME_MS, "redraw": True},
+        "transition": {"duration": 0},
+    }
     steps = [
         {"method": "animate", "label": f"{t:.1f}", "args": [[str(j)], animate]}
         for j, t in enumerate(step_times)
     ]
     figure.update_layout(
-        height=880,
-        margin={"l": 10, "r": 10, "t": 10, "b": 10},
-        hovermode="closest",
-        legend={"x": 0.355, "y": 1.0, "font": {"size": 10}, "tracegroupgap": 4},
-        shapes=_cursors(float(step_times[0]), row_of),
-        barmode="overlay",
+        height=FIGURE_HEIGHT_PX,
+        margin={"l": 0, "r": 0, "t": 0, "b": 0},
+        legend={"x": 0.0, "y": 1.0, "font": {"size": 10}, "bgcolor": "rgba(255,255,255,0.6)"},
         scene={
-            "domain": {"x": [0.0, 0.35], "y": [0.08, 1.0]},
+            "domain": {"x": [0.0, 1.0], "y": [0.09, 1.0]},
             "xaxis": {"title": {"text": "east (m)"}},
             "yaxis": {"title": {"text": "north (m)"}},
             "zaxis": {"title": {"text": "alt (m)"}},
@@ -595,9 +582,9 @@ def _layout(
             {
                 "active": 0,
                 "steps": steps,
-                "x": 0.05,
-                "len": 0.37,
-                "y": 0.06,
+                "x": 0.12,
+                "len": 0.86,
+                "y": 0.07,
                 "yanchor": "top",
                 "currentvalue": {"prefix": "t = ", "suffix": " s", "font": {"size": 12}},
                 "pad": {"t": 0, "b": 0},
@@ -610,43 +597,35 @@ def _layout(
             {
                 "type": "buttons",
                 "showactive": False,
+                "direction": "left",
                 "x": 0.0,
-                "y": 0.06,
+                "y": 0.07,
                 "yanchor": "top",
                 "xanchor": "left",
                 "pad": {"t": 0, "r": 0},
                 "buttons": [
-                    {
-                        "label": "▶",
-                        "method": "animate",
-                        "args": [
-                            None,
-                            {
-                                "mode": "immediate",
-                                "fromcurrent": True,
-                                "frame": {"duration": 120, "redraw": True},
-                                "transition": {"duration": 0},
-                            },
-                        ],
-                    },
+                    {"label": "▶", "method": "animate", "args": [None, play]},
                     {"label": "❚❚", "method": "animate", "args": [[None], animate]},
                 ],
             }
         ],
     )
-    first = row_of[TIME_PLOTS[0]]
+
+
+def _timeline_layout(figure: go.Figure, row_of: dict[str, int], t: float, t0: float, t1: float) -> None:
+    figure.update_layout(
+        height=FIGURE_HEIGHT_PX,
+        margin={"l": 60, "r": 10, "t": 4, "b": 36},
+        hovermode="closest",
+        legend={"font": {"size": 10}, "tracegroupgap": 4, "y": 0.95},
+        shapes=cursors(t, len(row_of)),
+        barmode="overlay",
+    )
     for name, row in row_of.items():
         figure.update_yaxes(
-            title={"text": TIME_TITLES[name], "font": {"size": 10}}, row=row, col=2, tickfont={"size": 9}
+            title={"text": TIME_TITLES[name], "font": {"size": 10}}, row=row, col=1, tickfont={"size": 9}
         )
-        figure.update_xaxes(
-            matches=_axis("x", first),
-            range=[t0, t1],
-            row=row,
-            col=2,
-            showticklabels=name == TIME_PLOTS[-1],
-            tickfont={"size": 9},
-        )
-    figure.update_xaxes(title={"text": "t (s)", "font": {"size": 10}}, row=row_of[TIME_PLOTS[-1]], col=2)
-    figure.update_yaxes(row=row_of["inputs"], col=2, range=[-1.15, 1.15])
-    figure.update_yaxes(row=row_of["state"], col=2, autorange="reversed")
+        figure.update_xaxes(range=[t0, t1], row=row, col=1, tickfont={"size": 9})
+    figure.update_xaxes(title={"text": "t (s)", "font": {"size": 10}}, row=row_of[TIME_PLOTS[-1]], col=1)
+    figure.update_yaxes(row=row_of["inputs"], col=1, range=[-1.15, 1.15])
+    figure.update_yaxes(row=row_of["state"], col=1, autorange="reversed")
