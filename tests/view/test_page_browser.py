@@ -67,7 +67,7 @@ def _click_slider(driver, share: float) -> None:
 def test_fly_view_page_draws_every_plot_and_moves_the_vehicle_to_the_logged_position(
     flown, browser, tmp_path_factory
 ):
-    folder, log_path, page = flown
+    _, log_path, page = flown
     log = read_log(log_path)
     errors = open_page(browser, page, plots=2)
     assert errors == []
