@@ -51,3 +51,19 @@ class CountingRun:
             raise SmoothflightError(f"{spec.key.label}: simulated failure")
         self.calls.append(spec.key.label)
         return synthetic_run(spec)
+
+
+def viewed_run(spec: RunSpec) -> RunRecord:
+    """``synthetic_run`` that also keeps, for the trace seed, a viewer track of a made-up flight
+    (``tests.view.logs``), labelled by the configuration as ``flight.run_one`` labels it."""
+    from smoothflight.experiments.flight import TRACE_EVERY
+    from smoothflight.view.track import decimated, track_from_log
+    from tests.view.logs import made_log
+
+    record = synthetic_run(spec)
+    if not spec.with_trace:
+        return record
+    track = decimated(
+        track_from_log(made_log(600, seed=len(spec.config) + ord(spec.config[0])), spec.config), TRACE_EVERY
+    )
+    return RunRecord(record.key, record.metrics, record.trace, record.wall_s, track)

@@ -18,9 +18,10 @@ from tests.experiments.doubles import synthetic_run
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
-def test_report_figures_are_inline_in_the_html_and_linked_from_the_markdown(tmp_path):
+def test_static_report_figures_are_inline_in_the_html_and_linked_from_the_markdown(tmp_path):
     suite = Suite("mini", ("line-1", "circle-50"), CONFIG_NAMES, 1)
-    outcome = run_campaign(CampaignOptions(suite, 1, tmp_path, LocalPool(1), EXAMPLES), run_fn=synthetic_run)
+    options = CampaignOptions(suite, 1, tmp_path, LocalPool(1), EXAMPLES, static=True)
+    outcome = run_campaign(options, run_fn=synthetic_run)
     names = sorted(p.name for p in (tmp_path / "figures").iterdir())
     assert names == [
         "circle-50-paths.png",

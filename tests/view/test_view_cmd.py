@@ -3,6 +3,8 @@ in one line with exit 2 and no page."""
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from smoothflight.cli.main import main
@@ -34,7 +36,8 @@ def test_view_writes_one_page_beside_the_log_and_says_the_mission_was_not_found(
     page = log_file.with_suffix(".html")
     assert capsys.readouterr().out.strip() == f"wrote {page} (1 log)"
     text = page.read_text()
-    assert text.startswith("<!DOCTYPE html>") and "<script src" not in text  # plotly.js inlined: offline
+    # plotly.js inlined: the page works offline.
+    assert text.startswith("<!DOCTYPE html>") and not re.search(r"<script [^>]*src=", text)
     assert "mission file /nonexistent/made.yaml not found" in text
 
 

@@ -1,5 +1,6 @@
 """``smoothflight campaign``: the paper's §7 campaign — scenarios × configurations × wind seeds —
-on local processes or a Dask cluster, written as metrics.csv, figures, report.md and report.html."""
+on local processes or a Dask cluster, written as metrics.csv, figures, report.md, report.html
+(interactive, or with ``--static`` the PNGs only) and a view page per scenario."""
 
 from __future__ import annotations
 
@@ -46,6 +47,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         "Kalman-filter estimate from simulated sensors (give it its own --out: the cache is per run)",
     )
     add_vehicle_arguments(parser, "; a run cached for another vehicle is flown again")
+    parser.add_argument(
+        "--static", action="store_true",
+        help="report.html with the PNG figures only (default: interactive plots, a view page per scenario)",
+    )
     parser.set_defaults(func=run)
 
 
@@ -86,6 +91,7 @@ def run(args: argparse.Namespace) -> int:
         ends_from_args(args),
         args.estimator,
         vehicle,
+        args.static,
     )
     outcome = run_campaign(options)
     counts: dict[str, int] = {}

@@ -31,6 +31,7 @@ FLIGHT_LAYERS = (
     "sim",
     "data",
     "experiments/flight.py",
+    "view/track.py",
 )
 """Paths inside the package whose content decides a flight's numbers."""
 

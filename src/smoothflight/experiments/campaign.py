@@ -1,5 +1,7 @@
 """One campaign, end to end: load the suite's scenarios, fly (or read from the cache) every run,
-write metrics.csv, the figures, report.md and report.html into the output folder."""
+write metrics.csv, the figures, report.md and report.html into the output folder. report.html's
+figures are interactive plots and it links a view page per scenario (``views/``), unless the
+options ask for the static report (the PNG figures only, as report.md)."""
 
 from __future__ import annotations
 
@@ -27,6 +29,7 @@ from smoothflight.experiments.runner import (
 )
 from smoothflight.experiments.scenarios import RunKey, Suite, load_suite, run_keys
 from smoothflight.experiments.table import MetricTable, table_from_records, write_metrics_csv
+from smoothflight.experiments.views import write_views
 from smoothflight.sim.vehicle import Vehicle
 from smoothflight.trajectory.plan import DEFAULT_ENDS, EndTangents
 
@@ -46,6 +49,8 @@ class CampaignOptions:
     """What every run flies on: "none" (the true state, §7) or "ekf" (the estimate)."""
     vehicle: Vehicle = field(default_factory=Vehicle)
     """The plant's parameters and autopilot every run flies (default: the packaged X-Cell)."""
+    static: bool = False
+    """report.html with the PNG figures only: no plotly, no view pages."""
 
 
 @dataclass(frozen=True)
@@ -88,11 +93,21 @@ def run_campaign(
         options.estimator,
     )
     drawers = options.backend.workers if isinstance(options.backend, LocalPool) else default_workers()
-    blocks = build_report(info, table, claims, records, scenarios, TRACE_SEED, drawers)
+    blocks, plots = build_report(
+        info, table, claims, records, scenarios, TRACE_SEED, drawers, plots=not options.static
+    )
     output_folder(out / "figures")
     for block in blocks:
         if isinstance(block, Image):
             save_png(block.png, out / "figures" / block.name)
     atomic_write_text(out / "report.md", to_markdown(blocks))
-    atomic_write_text(out / "report.html", to_html(blocks, "smoothflight campaign: §7 reproduced"))
+    title = "smoothflight campaign: §7 reproduced"
+    if options.static:
+        atomic_write_text(out / "report.html", to_html(blocks, title))
+    else:
+        from plotly.offline import get_plotlyjs
+
+        links = write_views(out, scenarios, options.suite.configs, records, TRACE_SEED)
+        text = f"Flights of seed {TRACE_SEED}, every configuration overlaid, in the viewer:"
+        atomic_write_text(out / "report.html", to_html(blocks, title, plots, get_plotlyjs(), links, text))
     return CampaignOutcome(keys, records, table, claims, wall)

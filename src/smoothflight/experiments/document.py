@@ -1,11 +1,12 @@
 """A small document model rendered both as Markdown and as self-contained HTML (figures inline as
-base64 PNG), so report.md and report.html always say the same thing."""
+base64 PNG, or as interactive plotly plots given for them), so report.md and report.html always
+say the same thing."""
 
 from __future__ import annotations
 
 import base64
 import html
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 
@@ -74,12 +75,26 @@ th{background:#eee}td{text-align:right}td:first-child,td:nth-child(2){text-align
 figure{margin:1em 0}img{max-width:100%}figcaption{font-style:italic;font-size:0.9em}"""
 
 
-def to_html(blocks: Sequence[Block], title: str) -> str:
+def to_html(
+    blocks: Sequence[Block],
+    title: str,
+    plots: Mapping[str, str] | None = None,
+    script: str = "",
+    links: Sequence[tuple[str, str]] = (),
+    links_text: str = "",
+) -> str:
+    """The page of ``blocks``. An Image named in ``plots`` is drawn by the plot's HTML instead of
+    its PNG (``script``, loaded in the head, is the plotting library); ``links`` (text, address)
+    follow the first list, introduced by ``links_text``."""
+    plots = plots or {}
     out = [
         "<!DOCTYPE html>",
         '<html lang="en"><head><meta charset="utf-8">',
-        f"<title>{html.escape(title)}</title><style>{STYLE}</style></head><body>",
+        f"<title>{html.escape(title)}</title><style>{STYLE}</style>"
+        + (f"<script>{script}</script>" if script else "")
+        + "</head><body>",
     ]
+    pending_links = bool(links)
     for block in blocks:
         if isinstance(block, Heading):
             out.append(f"<h{block.level}>{html.escape(block.text)}</h{block.level}>")
@@ -87,12 +102,23 @@ def to_html(blocks: Sequence[Block], title: str) -> str:
             out.append(f"<p>{html.escape(block.text)}</p>")
         elif isinstance(block, Bullets):
             out.append("<ul>" + "".join(f"<li>{html.escape(i)}</li>" for i in block.items) + "</ul>")
+            if pending_links:
+                anchors = " · ".join(
+                    f'<a href="{html.escape(href)}">{html.escape(text)}</a>' for text, href in links
+                )
+                out.append(f'<p class="links">{html.escape(links_text)} {anchors}</p>')
+                pending_links = False
         elif isinstance(block, Table):
             head = "".join(f"<th>{html.escape(h)}</th>" for h in block.header)
             rows = "".join(
                 "<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in block.rows
             )
             out.append(f"<table><thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>")
+        elif block.name in plots:
+            out.append(
+                f'<figure class="plot">{plots[block.name]}'
+                f"<figcaption>{html.escape(block.caption)}</figcaption></figure>"
+            )
         else:
             data = base64.b64encode(block.png).decode("ascii")
             out.append(

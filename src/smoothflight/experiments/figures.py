@@ -59,11 +59,11 @@ def baseline_band(table: MetricTable, quantities: Sequence[str]) -> Band | None:
     return Band(low, high)
 
 
-def _scale(quantity: str) -> float:
+def display_scale(quantity: str) -> float:
     return math.degrees(1.0) if quantity in ANGLES else 1.0
 
 
-def _unit(quantity: str) -> str:
+def display_unit(quantity: str) -> str:
     if quantity in ANGLES:
         return "deg"
     if quantity in POSITION:
@@ -73,7 +73,7 @@ def _unit(quantity: str) -> str:
     return ""
 
 
-def _tick_label(scenario: str) -> str:
+def tick_label(scenario: str) -> str:
     family, _, size = scenario.partition("-")
     units = {"line": " m/s", "square": " m", "circle": " m"}
     return f"{size}{units.get(family, '')}" if size else scenario
@@ -87,7 +87,7 @@ def _bars(
     quantity: str,
     band: Band | None,
 ) -> None:
-    scale = _scale(quantity)
+    scale = display_scale(quantity)
     width = 0.8 / len(configs)
     top = 0.0
     for j, config in enumerate(configs):
@@ -122,9 +122,9 @@ def _bars(
                 fontsize=6,
                 color="0.35",
             )
-    axes.set_xticks(range(len(scenarios)), [_tick_label(s) for s in scenarios], fontsize=7)
+    axes.set_xticks(range(len(scenarios)), [tick_label(s) for s in scenarios], fontsize=7)
     axes.tick_params(axis="y", labelsize=7)
-    unit = _unit(quantity)
+    unit = display_unit(quantity)
     axes.set_title(f"{SYMBOLS[quantity]}" + (f" ({unit})" if unit else ""), fontsize=8)
     axes.grid(True, axis="y", linewidth=0.3, zorder=1)
 

@@ -3,7 +3,8 @@
 It builds the configuration's plan of the scenario's mission, flies it in the paper's wind (1 m/s
 turning at random, seeded by the run's seed; ``sim.loop``), and returns Eq. 7's E per state and the
 control effort of ``sim.metrics``, the mean waypoint miss, the flight time and whether the mission
-completed; for the seed the figures draw, a trace decimated to ``TRACE_EVERY`` ticks. No I/O: the
+completed; for the seed the figures draw, a trace and the viewer's track (its header's figures from
+the whole flight) decimated to ``TRACE_EVERY`` ticks. No I/O: the
 runner caches what it returns.
 """
 
@@ -32,6 +33,7 @@ from smoothflight.sim.metrics import (
 from smoothflight.sim.vehicle import Vehicle
 from smoothflight.trajectory.build import build_plan
 from smoothflight.trajectory.plan import DEFAULT_ENDS, EndTangents
+from smoothflight.view.track import decimated, track_from_log
 
 PAPER_WIND_MPS = 1.0
 """§7: "a wind perturbation of 1 m/s in a randomly changing direction"."""
@@ -123,4 +125,5 @@ def run_one(spec: RunSpec) -> RunRecord:
         values["est_att_rms"] = estimated.attitude_rms_rad
         values["nees_mean"] = estimated.nees_mean
     trace = flight_trace(flight.log) if spec.with_trace else None
-    return RunRecord(spec.key, values, trace, time.perf_counter() - start)
+    view = decimated(track_from_log(flight.log, spec.config), TRACE_EVERY) if spec.with_trace else None
+    return RunRecord(spec.key, values, trace, time.perf_counter() - start, view)

@@ -1,4 +1,6 @@
-"""What one run leaves behind: its metrics and, for the seed the figures draw, a decimated trace.
+"""What one run leaves behind: its metrics and, for the seed the figures draw, a decimated trace
+and the viewer's track of the flight (``view.track``, decimated as the trace; the report's view
+pages are drawn from it).
 
 A record is stored as one ``.npz`` file (no pickles), so a cache can be read by any version of
 numpy and checked by hand.
@@ -14,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from smoothflight.experiments.scenarios import RunKey
+from smoothflight.view.track import Track, track_arrays, track_from_arrays
 
 
 @dataclass(frozen=True)
@@ -38,12 +41,14 @@ TRACE_FIELDS = ("t_s", "flown_ned_m", "reference_ned_m", "speed_mps", "reference
 
 @dataclass(frozen=True)
 class RunRecord:
-    """One run's key, metrics (quantity → value) and optional trace, and the run's wall time."""
+    """One run's key, metrics (quantity → value), optional trace and view track, and the run's
+    wall time."""
 
     key: RunKey
     metrics: dict[str, float]
     trace: Trace | None
     wall_s: float
+    view: Track | None = None
 
 
 def to_npz_bytes(record: RunRecord, fingerprint: str) -> bytes:
@@ -63,6 +68,10 @@ def to_npz_bytes(record: RunRecord, fingerprint: str) -> bytes:
     }
     if record.trace is not None:
         arrays.update({f"trace_{f}": getattr(record.trace, f) for f in TRACE_FIELDS})
+    if record.view is not None:
+        series, described = track_arrays(record.view)
+        arrays.update({f"view_{name}": values for name, values in series.items()})
+        arrays["view"] = np.array(json.dumps(described, sort_keys=True))
     buffer = io.BytesIO()
     np.savez_compressed(buffer, **arrays)
     return buffer.getvalue()
@@ -78,5 +87,9 @@ def from_npz(handle) -> tuple[RunRecord, str]:
         trace = None
         if "trace_t_s" in archive.files:
             trace = Trace(**{f: archive[f"trace_{f}"] for f in TRACE_FIELDS})
+        view = None
+        if "view" in archive.files:
+            series = {f[5:]: archive[f] for f in archive.files if f.startswith("view_")}
+            view = track_from_arrays(series, json.loads(str(archive["view"])))
     key = RunKey(header["scenario"], header["config"], int(header["seed"]))
-    return RunRecord(key, metrics, trace, float(header["wall_s"])), header["fingerprint"]
+    return RunRecord(key, metrics, trace, float(header["wall_s"]), view), header["fingerprint"]

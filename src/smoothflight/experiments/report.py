@@ -9,7 +9,7 @@ from collections.abc import Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
-from smoothflight.experiments import figures
+from smoothflight.experiments import figures, interactive
 from smoothflight.experiments.claims import ClaimResult, Verdict
 from smoothflight.experiments.document import Block, Bullets, Heading, Image, Paragraph, Table
 from smoothflight.experiments.quantities import (
@@ -126,12 +126,23 @@ def _traces(records: Mapping[RunKey, RunRecord], scenario: str, configs: Sequenc
 
 @dataclass(frozen=True)
 class Drawing:
-    """A figure still to draw: ``figures.<function>(*args)``, saved as ``name`` with ``caption``."""
+    """A figure still to draw: ``figures.<function>(*args)``, saved as ``name`` with ``caption``;
+    its interactive plot is ``interactive.<PLOTS[function]>(*args, *plot_args)``."""
 
     name: str
     function: str
     args: tuple
     caption: str
+    plot_args: tuple = ()
+
+
+PLOTS = {
+    "error_figure": "error_plot",
+    "effort_figure": "effort_plot",
+    "path_figure": "path_plot",
+    "schedule_figure": "schedule_plot",
+}
+"""Each PNG figure's interactive counterpart in ``experiments.interactive``."""
 
 
 def _png(drawing: Drawing) -> bytes:
@@ -212,6 +223,7 @@ def family_blocks(
                         "path_figure",
                         (scenarios[s].mission, traces, title),
                         f"Like {PATH_FIGURES[s]}: {title} (nn and ss)",
+                        (s, trace_seed),
                     )
                 )
         traces = _traces(records, SCHEDULE_SCENARIO, SCHEDULE_CONFIGS, trace_seed)
@@ -223,6 +235,7 @@ def family_blocks(
                     "schedule_figure",
                     (traces, title),
                     f"Like Fig. 13: {title} (sr and ss)",
+                    (SCHEDULE_SCENARIO, trace_seed),
                 )
             )
     return blocks
@@ -256,6 +269,16 @@ def summary_blocks(info: RunInfo, table: MetricTable, records: Mapping[RunKey, R
     return [Heading(1, "smoothflight campaign: §7 reproduced"), Bullets(tuple(lines))]
 
 
+def interactive_plots(blocks: Sequence[Block | Drawing]) -> dict[str, str]:
+    """The interactive plot of every Drawing in ``blocks``, as HTML, by the Drawing's name."""
+    drawings = [b for b in blocks if isinstance(b, Drawing)]
+    plots = {}
+    for k, d in enumerate(drawings):
+        plot = getattr(interactive, PLOTS[d.function])(*d.args, *d.plot_args)
+        plots[d.name] = interactive.plot_div(plot, f"plot-{k}")
+    return plots
+
+
 def build_report(
     info: RunInfo,
     table: MetricTable,
@@ -264,10 +287,10 @@ def build_report(
     scenarios: Mapping[str, Scenario],
     trace_seed: int = 0,
     workers: int = 1,
-) -> list[Block]:
-    """The whole report; its figures drawn on ``workers`` local processes."""
-    return (
-        summary_blocks(info, table, records)
-        + claim_blocks(results)
-        + drawn(family_blocks(table, records, scenarios, trace_seed), workers)
-    )
+    plots: bool = False,
+) -> tuple[list[Block], dict[str, str]]:
+    """The whole report, its figures drawn on ``workers`` local processes, and with ``plots`` their
+    interactive plots (by figure name; none without)."""
+    family = family_blocks(table, records, scenarios, trace_seed)
+    blocks = summary_blocks(info, table, records) + claim_blocks(results) + drawn(family, workers)
+    return blocks, interactive_plots(family) if plots else {}

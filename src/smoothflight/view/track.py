@@ -12,9 +12,10 @@ drawn samples.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
-from dataclasses import dataclass, field
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -26,7 +27,18 @@ from smoothflight.sim.describe import estimator_text, faults_text, outcome, wind
 from smoothflight.sim.log import FlightLog
 from smoothflight.sim.metrics import REFERENCE_OFFSET_KEY, flight_metrics, ned_velocity, tracking_errors
 
-__all__ = ["Band", "Marks", "Track", "band_segments", "track_from_log", "waypoint_marks"]
+__all__ = [
+    "SERIES",
+    "Band",
+    "Marks",
+    "Track",
+    "band_segments",
+    "decimated",
+    "track_arrays",
+    "track_from_arrays",
+    "track_from_log",
+    "waypoint_marks",
+]
 
 
 @dataclass(frozen=True)
@@ -162,3 +174,56 @@ def read_mission_of(log: FlightLog, log_path: Path) -> Mission | None:
             except SmoothflightError:
                 return None
     return None
+
+
+SERIES = (
+    "t_s",
+    "position_ned_m",
+    "attitude_rad",
+    "speed_mps",
+    "reference_ned_m",
+    "schedule_mps",
+    "attitude_ref_rad",
+    "error_m",
+    "inputs",
+    "rotor_rad_s",
+)
+"""The per-sample arrays of a Track, in the order :func:`track_arrays` gives them."""
+
+
+def decimated(track: Track, every: int) -> Track:
+    """``track`` with every ``every``-th sample and its last one (the bands and header, computed
+    from the whole flight, unchanged)."""
+    n = len(track.t_s)
+    rows = np.arange(0, n, every)
+    if rows[-1] != n - 1:
+        rows = np.append(rows, n - 1)
+    kept: dict[str, Any] = {}
+    for name in SERIES:
+        values = getattr(track, name)
+        kept[name] = None if values is None else values[rows].copy()
+    return replace(track, **kept)
+
+
+def track_arrays(track: Track) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+    """A track (without its waypoints) as named arrays and a JSON-ready description, to store."""
+    arrays = {name: getattr(track, name) for name in SERIES if getattr(track, name) is not None}
+    described = {
+        "label": track.label,
+        "mission": track.mission,
+        "header": list(track.header),
+        "bands": [[b.t0_s, b.t1_s, b.state] for b in track.bands],
+    }
+    return arrays, described
+
+
+def track_from_arrays(arrays: Mapping[str, np.ndarray], described: Mapping[str, Any]) -> Track:
+    """The track :func:`track_arrays` stored."""
+    series: dict[str, Any] = {name: np.asarray(arrays[name]) if name in arrays else None for name in SERIES}
+    return Track(
+        label=str(described["label"]),
+        mission=str(described["mission"]),
+        header=tuple(str(line) for line in described["header"]),
+        bands=tuple(Band(float(a), float(b), str(s)) for a, b, s in described["bands"]),
+        **series,
+    )
