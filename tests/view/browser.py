@@ -72,6 +72,7 @@ def trace_counts(driver: webdriver.Chrome) -> list[int]:
 def hover_label(driver: webdriver.Chrome, plot: int, curve: int, point: int, subplot: str) -> str:
     """Hover a point with plotly's own hover (Plotly.Fx.hover) and return the label's text."""
     driver.execute_script(
+        "document.querySelectorAll('.js-plotly-plot').forEach(g => Plotly.Fx.unhover(g));"
         "var g = document.querySelectorAll('.js-plotly-plot')[arguments[0]];"
         "Plotly.Fx.hover(g, [{curveNumber: arguments[1], pointNumber: arguments[2]}], arguments[3]);",
         plot,

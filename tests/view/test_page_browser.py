@@ -3,6 +3,8 @@ there, the slider moving the vehicle to where the log has it, hover labels with 
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from selenium.webdriver.common.action_chains import ActionChains
@@ -64,11 +66,10 @@ def _click_slider(driver, share: float) -> None:
     ActionChains(driver).move_to_element_with_offset(rail, round((share - 0.5) * width), 0).click().perform()
 
 
-def test_fly_view_page_draws_every_plot_and_moves_the_vehicle_to_the_logged_position(
-    flown, browser, tmp_path_factory
-):
-    _, log_path, page = flown
-    log = read_log(log_path)
+def check_single_flight_page(browser, page: Path, log, screenshot: Path) -> None:
+    """The page of one flight log with its waypoints: no console errors, every plot and trace, the
+    slider moving the marker to the log's position and every cursor to the step's time, hover
+    with units. (Run on any such page: ``python -m tests.view.test_page_browser PAGE LOG``.)"""
     errors = open_page(browser, page, plots=2)
     assert errors == []
     # The 3-D view; the time plots with the δ limits and one band trace per state visited.
@@ -91,12 +92,17 @@ def test_fly_view_page_draws_every_plot_and_moves_the_vehicle_to_the_logged_posi
             "return document.getElementById('timeline').layout.shapes.map(s => [s.x0, s.x1, s.xref])"
         )
         assert [c[2] for c in cursors] == ["x"] + [f"x{k}" for k in range(2, 8)]
-        cursors = [c[0] for c in cursors if c[0] == c[1]]
-        assert cursors == [t] * 7
-    shots = tmp_path_factory.mktemp("shots")
-    browser.save_screenshot(str(shots / "view.png"))
+        assert [c[0] for c in cursors if c[0] == c[1]] == [t] * 7
+    browser.save_screenshot(str(screenshot))
     label = hover_label(browser, 1, 0, 100, "xy")
     assert " m" in label and " s" in label and "|x − x_fsm|" in label
+
+
+def test_fly_view_page_draws_every_plot_and_moves_the_vehicle_to_the_logged_position(
+    flown, browser, tmp_path_factory
+):
+    _, log_path, page = flown
+    check_single_flight_page(browser, page, read_log(log_path), tmp_path_factory.mktemp("shots") / "view.png")
 
 
 def test_view_command_overlays_a_flight_log_and_a_tlog(flown, browser, tmp_path_factory):
@@ -124,3 +130,16 @@ def test_view_command_overlays_a_flight_log_and_a_tlog(flown, browser, tmp_path_
     k = int(np.searchsorted(track.t_s, state["time_s"], side="right")) - 1
     assert np.abs(telemetry - track.position_ned_m[k]).max() <= 0.5e-3 + 1e-9
     browser.save_screenshot(str(tmp_path_factory.mktemp("shots") / "overlay.png"))
+
+
+if __name__ == "__main__":
+    import sys
+
+    driver = start_browser()
+    try:
+        check_single_flight_page(
+            driver, Path(sys.argv[1]), read_log(sys.argv[2]), Path(sys.argv[1]).with_suffix(".png")
+        )
+    finally:
+        driver.quit()
+    print(f"{sys.argv[1]}: passed")

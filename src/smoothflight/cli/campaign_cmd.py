@@ -99,8 +99,9 @@ def run(args: argparse.Namespace) -> int:
         counts[result.verdict.value] = counts.get(result.verdict.value, 0) + 1
     verdicts = ", ".join(f"{n} {v}" for v, n in counts.items())
     print(f"{len(outcome.records)} runs in {outcome.wall_s:.1f} s; claims: {verdicts}")
+    views = "" if args.static or not (Path(args.out) / "views").is_dir() else f", {Path(args.out) / 'views'}/"
     print(
         f"wrote {Path(args.out) / 'metrics.csv'}, {Path(args.out) / 'report.md'}, "
-        f"{Path(args.out) / 'report.html'} and {Path(args.out) / 'figures'}/"
+        f"{Path(args.out) / 'report.html'}{views} and {Path(args.out) / 'figures'}/"
     )
     return 0

@@ -71,8 +71,9 @@ def _bars(
                     [s, config, len(table.seeds), sd] for s, sd in zip(present, spreads, strict=True)
                 ],
                 hovertemplate=f"scenario %{{customdata[0]}}<br>configuration %{{customdata[1]}}<br>"
-                f"mean over %{{customdata[2]}} seeds: {SYMBOLS[quantity]} %{{y:.4g}}{shown} "
-                f"± %{{customdata[3]:.2g}}<extra></extra>",
+                f"mean over %{{customdata[2]}} seeds: {SYMBOLS[quantity]} %{{y:.4g}}{shown}"
+                + (" ± %{customdata[3]:.2g}" if len(table.seeds) > 1 else "")
+                + "<extra></extra>",
             ),
             row=row,
             col=col,
