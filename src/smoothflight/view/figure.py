@@ -586,7 +586,12 @@ def _scene_layout(figure: go.Figure, step_times: np.ndarray, low: np.ndarray, hi
                 "len": 0.86,
                 "y": 0.07,
                 "yanchor": "top",
-                "currentvalue": {"prefix": "t = ", "suffix": " s", "font": {"size": 12, "color": "#222"}},
+                "currentvalue": {
+                    "prefix": "t = ",
+                    "suffix": " s",
+                    "xanchor": "right",
+                    "font": {"size": 12, "color": "#222"},
+                },
                 "pad": {"t": 0, "b": 0},
                 "ticklen": 0,
                 "minorticklen": 0,
