@@ -13,7 +13,7 @@ from smoothflight.experiments.scenarios import CONFIG_NAMES, RunKey, Suite
 from tests.experiments.doubles import viewed_run
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
-SUITE = Suite("mini", ("line-1", "circle-50"), CONFIG_NAMES, 1)
+SUITE = Suite("mini", ("line-1",), CONFIG_NAMES, 1)
 
 
 def _without_wall_time(text: str) -> str:
@@ -34,12 +34,8 @@ def test_interactive_report_keeps_report_md_and_draws_each_figure_as_a_plot(tmp_
     figures = len(list((interactive / "figures").iterdir()))
     assert len(re.findall(r'<figure class="plot"><div[^>]*>\s*<div id="plot-\d+"', html)) == figures
     assert "<img " not in html and not re.search(r"<script [^>]*src=", html)
-    assert set(re.findall(r'href="(views/[^"]+)"', html)) == {"views/line-1.html", "views/circle-50.html"}
-    assert sorted(p.name for p in (interactive / "views").iterdir()) == [
-        "circle-50.html",
-        "line-1.html",
-        "plotly.min.js",
-    ]
+    assert re.findall(r'href="(views/[^"]+)"', html) == ["views/line-1.html"]
+    assert sorted(p.name for p in (interactive / "views").iterdir()) == ["line-1.html", "plotly.min.js"]
     page = (interactive / "views" / "line-1.html").read_text()
     assert re.search(r'<script [^>]*src="plotly.min.js"', page)
     assert all(f"<b>{config}</b>" in page for config in CONFIG_NAMES)

@@ -38,7 +38,7 @@ def test_view_writes_one_page_beside_the_log_and_says_the_mission_was_not_found(
     text = page.read_text()
     # plotly.js inlined: the page works offline.
     assert text.startswith("<!DOCTYPE html>") and not re.search(r"<script [^>]*src=", text)
-    assert "mission file /nonexistent/made.yaml not found" in text
+    assert "mission file /nonexistent/made.yaml not found or not a mission" in text
 
 
 def test_an_unreadable_log_among_several_leaves_no_page(log_file, tmp_path, capsys):

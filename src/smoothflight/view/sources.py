@@ -35,5 +35,6 @@ def read_track(path: str | Path, label: str | None = None) -> tuple[Track, str |
         raise SmoothflightError(f"{source}: not a flight log the viewer can draw (missing {error})") from None
     note = None
     if mission is None:
-        note = f"{name}: mission file {log.meta.get('source', '?')} not found: its waypoints are not drawn"
+        source_file = log.meta.get("source", "?")
+        note = f"{name}: mission file {source_file} not found or not a mission: no waypoints drawn"
     return track, note
