@@ -74,3 +74,18 @@ def test_default_page_and_labels():
     assert str(default_page(["a/b.csv"])) == "a/b.html"
     assert str(default_page(["a/b.csv", "c/d.npz"])) == "a/view.html"
     assert labels(["a/x.csv", "b/x.csv", "c/y.tlog"]) == ["a/x", "b/x", "y"]
+
+
+def test_a_log_without_samples_or_with_an_unknown_mode_is_refused_naming_it(tmp_path, capsys):
+    from smoothflight.sim.log import INDEX, FlightLog
+
+    log = made_log(30)
+    empty = tmp_path / "empty.csv"
+    write_log(FlightLog(log.data[:0], log.meta), empty)
+    _refused(capsys, ["view", str(empty)], "empty.csv", "no samples")
+    data = log.data.copy()
+    data[5, INDEX["m0"]] = 42.0
+    odd = tmp_path / "odd.npz"
+    write_log(FlightLog(data, log.meta), odd)
+    _refused(capsys, ["view", str(odd)], "odd.npz", "42")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["empty.csv", "odd.npz"]

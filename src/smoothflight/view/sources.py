@@ -28,11 +28,15 @@ def read_track(path: str | Path, label: str | None = None) -> tuple[Track, str |
             f"{source}: not a log the viewer reads (the file must end in {', '.join(LOG_SUFFIXES)})"
         )
     log = read_log(source)
+    if len(log) == 0:
+        raise SmoothflightError(f"{source}: the log has no samples")
     try:
         mission = read_mission_of(log, source)
         track = track_from_log(log, name, mission)
-    except (KeyError, ValueError) as error:
-        raise SmoothflightError(f"{source}: not a flight log the viewer can draw (missing {error})") from None
+    except KeyError as error:
+        raise SmoothflightError(f"{source}: the log's metadata has no {error}") from None
+    except ValueError as error:
+        raise SmoothflightError(f"{source}: a value the viewer cannot draw ({error})") from None
     note = None
     if mission is None:
         source_file = log.meta.get("source", "?")
