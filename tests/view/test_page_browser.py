@@ -15,7 +15,7 @@ from smoothflight.cli.main import main
 from smoothflight.fsm.modes import LABELS, Mode
 from smoothflight.sim.log import read_log
 from smoothflight.sim.metrics import REFERENCE_OFFSET_KEY
-from smoothflight.view.figure import DISPLAY_DECIMALS
+from smoothflight.view.drawing import DISPLAY_DECIMALS
 from smoothflight.view.tlog import track_from_tlog
 from tests.view.browser import WAIT_S, hover_label, open_page, start_browser, trace_counts
 from tests.view.tlogs import write_tlog

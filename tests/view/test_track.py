@@ -10,7 +10,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from smoothflight.sim.log import INDEX, FlightLog
-from smoothflight.view.figure import MAX_DRAWN, drawn_rows, step_rows, view_figure
+from smoothflight.view.drawing import MAX_DRAWN, drawn_rows, step_rows
+from smoothflight.view.figure import view_figure
 from smoothflight.view.page import page_html
 from smoothflight.view.track import Band, band_segments, track_from_log
 from tests.view.logs import OFFSET_M, made_log

@@ -17,7 +17,8 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from smoothflight.atomic import atomic_write_text
-from smoothflight.view.figure import TRACK_COLOURS, view_figure
+from smoothflight.view.drawing import TRACK_COLOURS
+from smoothflight.view.figure import view_figure
 from smoothflight.view.track import Marks, Track
 
 __all__ = ["SCENE_ID", "TIMELINE_ID", "mission_marks", "page_html", "write_page"]
