@@ -45,8 +45,6 @@ from smoothflight.sim.plot import write_flight_plot
 from smoothflight.trajectory.feasibility import flyable_plan
 from smoothflight.trajectory.plan import PlanOptions
 from smoothflight.trajectory.render import sample_plan
-from smoothflight.view.page import mission_marks, write_page
-from smoothflight.view.track import track_from_log
 
 LOG_SUFFIXES = (".csv", ".npz")
 ANGLE_KEYS = frozenset({"phi", "theta", "psi"})
@@ -204,6 +202,10 @@ def run(args: argparse.Namespace) -> int:
         waypoints = np.array([w.position for w in mission.waypoints])
         atomic_save(args.plot, lambda handle: write_flight_plot(flight.log, handle, fmt, waypoints))
     if args.view:
+        # plotly is imported only when a page is asked for: it would slow every other flight's start.
+        from smoothflight.view.page import mission_marks, write_page
+        from smoothflight.view.track import track_from_log
+
         track = track_from_log(flight.log, f"{mission.name} {flight.log.meta['configuration']}", mission)
         write_page(args.view, [track], mission_marks([track]))
     result = summary(flight)
