@@ -1,5 +1,6 @@
 """``smoothflight campaign``: the paper's §7 campaign — scenarios × configurations × wind seeds —
-on local processes or a Dask cluster, written as metrics.csv, figures, report.md and report.html."""
+on local processes or a Dask cluster, written as metrics.csv, figures, report.md, report.html
+(interactive, or with ``--static`` the PNGs only) and a view page per scenario."""
 
 from __future__ import annotations
 
@@ -65,6 +66,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         "Kalman-filter estimate from simulated sensors (give it its own --out: the cache is per run)",
     )
     add_vehicle_arguments(parser, "; a run cached for another vehicle is flown again")
+    parser.add_argument(
+        "--static", action="store_true",
+        help="report.html with the PNG figures only (default: interactive plots, a view page per scenario)",
+    )
     parser.set_defaults(func=run)
 
 
@@ -118,6 +123,7 @@ def run(args: argparse.Namespace) -> int:
         args.estimator,
         vehicle,
         variant,
+        args.static,
     )
     outcome = run_campaign(options)
     counts: dict[str, int] = {}
@@ -125,9 +131,10 @@ def run(args: argparse.Namespace) -> int:
         counts[result.verdict.value] = counts.get(result.verdict.value, 0) + 1
     verdicts = ", ".join(f"{n} {v}" for v, n in counts.items())
     print(f"{len(outcome.records)} runs in {outcome.wall_s:.1f} s; claims: {verdicts}")
+    views = "" if args.static or not (Path(args.out) / "views").is_dir() else f", {Path(args.out) / 'views'}/"
     print(
         f"wrote {Path(args.out) / 'metrics.csv'}, {Path(args.out) / 'report.md'}, "
-        f"{Path(args.out) / 'report.html'} and {Path(args.out) / 'figures'}/"
+        f"{Path(args.out) / 'report.html'}{views} and {Path(args.out) / 'figures'}/"
     )
     return 0
 

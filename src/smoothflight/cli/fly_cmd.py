@@ -88,6 +88,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--plot", metavar="FILE.png", help="plot path, altitude, speeds, attitude, inputs, states"
     )
     parser.add_argument(
+        "--view", metavar="FILE.html",
+        help="write the interactive page of the flight (as smoothflight view draws a log)",
+    )
+    parser.add_argument(
         "--geojson",
         metavar="FILE",
         help="write the waypoints, the smooth path and the flown path as GeoJSON (needs a home)",
@@ -167,7 +171,8 @@ def run(args: argparse.Namespace) -> int:
     options = plan_options(args)
     _output_path("--log", args.log, LOG_SUFFIXES)
     fmt = plot_format(args.plot) if args.plot else ""
-    for output in (args.log, args.plot, args.geojson):
+    _output_path("--view", args.view, (".html",))
+    for output in (args.log, args.plot, args.geojson, args.view):
         if output:
             require_folder(output)
     settings = SimSettings(
@@ -195,6 +200,13 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         waypoints = np.array([w.position for w in mission.waypoints])
         atomic_save(args.plot, lambda handle: write_flight_plot(flight.log, handle, fmt, waypoints))
+    if args.view:
+        # plotly is imported only when a page is asked for: it would slow every other flight's start.
+        from smoothflight.view.page import mission_marks, write_page
+        from smoothflight.view.track import track_from_log
+
+        track = track_from_log(flight.log, f"{mission.name} {flight.log.meta['configuration']}", mission)
+        write_page(args.view, [track], mission_marks([track]))
     result = summary(flight)
     if args.json:
         print(json.dumps(result, indent=2))

@@ -23,6 +23,7 @@ COMMANDS = {
     "design": "design the autopilot gains for a vehicle parameter file",
     "examples": "list the example missions, or copy them out to edit",
     "table1": "the paper's Table 1: the 360-point circle's length by Gauss-Legendre, quad and 2πr",
+    "view": "draw flight and telemetry logs as one interactive page",
 }
 """Sub-commands in the order ``--help`` shows them; each is ``smoothflight.cli.<name>_cmd``."""
 
