@@ -1,0 +1,297 @@
+"""The vehicle loop of ``smoothflight serve``: tick the live vehicle, talk MAVLink between ticks.
+
+One pass of :meth:`VehicleServer.tick`: the vehicle steps one T_s; its new events go out as
+STATUSTEXT (and MISSION_ITEM_REACHED / MISSION_CURRENT); the streams due at the new simulated
+time are sent on every link. The links are polled without blocking: at ``--speedup max`` once a
+tick, paced (real time or N× faster) in the wait for the tick's wall-clock deadline, so a command
+is answered within that wait. A tick that ends after its deadline is counted as missed and the
+loop carries on from where the schedule is (it does not skip simulated time).
+
+A peer's message is dispatched only when it is whole and valid: garbage, bad CRCs and (with a
+signing key) unsigned, wrongly signed or replayed messages are dropped by pymavlink's parser and
+counted; messages addressed to another system or component are ignored; a message the vehicle
+does not speak is ignored. None of them raises or stops the vehicle.
+
+The telemetry log (``--tlog``) is the standard .tlog: for each message sent or received, an
+8-byte big-endian timestamp in µs, then the packet as it went over the wire. Its timestamps are
+the wall-clock time the server started plus the simulated time, so a replay runs at the
+vehicle's own pace whatever the speedup was.
+"""
+
+from __future__ import annotations
+
+import math
+import select
+import struct
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, Protocol, TextIO
+
+from pymavlink.dialects.v20 import common as m
+
+from smoothflight.link.commands import CommandHandler, command_from
+from smoothflight.link.links import Link
+from smoothflight.link.streams import DEFAULT_RATES_HZ, GPS_RAW_INT_HZ, Streams, Telemetry, statustext_chunks
+from smoothflight.mission import Home
+from smoothflight.sim.live import LandedState, LiveEvent, LiveVehicle
+
+__all__ = ["STATUS_PERIOD_S", "Counts", "Service", "VehicleServer"]
+
+STATUS_PERIOD_S = 1.0
+"""Wall-clock seconds between two status lines (and two checks for silent clients)."""
+
+STICK_FULL_SCALE = 1000.0
+"""MANUAL_CONTROL's axes: x, y, r in −1000…1000, z in 0…1000."""
+INT16_MAX = 32767
+"""MANUAL_CONTROL's value for an axis a joystick does not have."""
+
+_SEVERITY = {"lost": m.MAV_SEVERITY_CRITICAL, "notice": m.MAV_SEVERITY_NOTICE}
+_COMMANDS = frozenset({"COMMAND_LONG", "COMMAND_INT"})
+
+
+class Service(Protocol):
+    """A MAVLink micro-service beside the commands (missions, parameters): messages in → out."""
+
+    def handles(self, msg_type: str) -> bool: ...
+
+    def receive(self, msg: Any, now_s: float) -> list[Any]: ...
+
+    def tick(self, now_s: float) -> list[Any]: ...
+
+
+@dataclass
+class Counts:
+    """What the server saw and did, for the status line and the report at exit."""
+
+    ticks: int = 0
+    missed_deadlines: int = 0
+    worst_late_ms: float = 0.0
+    received: int = 0
+    sent: int = 0
+    garbage: int = 0
+    other_system: int = 0
+
+
+class VehicleServer:
+    """The live vehicle behind a set of links, as component 1 of ``system_id``."""
+
+    def __init__(
+        self,
+        vehicle: LiveVehicle,
+        links: list[Link],
+        home: Home,
+        system_id: int = 1,
+        speedup: float | None = 1.0,
+        services: tuple[Service, ...] = (),
+        notices: TextIO | None = None,
+        status: TextIO | None = None,
+        tlog: bool = False,
+    ) -> None:
+        self.vehicle = vehicle
+        self.links = links
+        self.system_id = system_id
+        self.speedup = speedup
+        self.services = services
+        self.notices = notices
+        self.status = status
+        self.counts = Counts()
+        self.telemetry = Telemetry(vehicle, home, system_id)
+        rates = dict(DEFAULT_RATES_HZ)
+        if vehicle.estimate_ned_m is not None:
+            rates[m.MAVLINK_MSG_ID_GPS_RAW_INT] = GPS_RAW_INT_HZ
+        self.streams = Streams(rates)
+        self.commands = CommandHandler(vehicle, self.streams, self.telemetry)
+        self.stopped = ""
+        self._tlog: list[bytes] | None = [] if tlog else None
+        self._tlog_origin_us = int(time.time() * 1e6)
+        self._chunk_id = 0
+        self._flew = False
+        self._current = vehicle.current_waypoint
+
+    # sending
+    def _log(self, packet: bytes) -> None:
+        if self._tlog is not None:
+            t_us = self._tlog_origin_us + round(1e6 * self.vehicle.time_s)
+            self._tlog.append(struct.pack(">Q", t_us) + packet)
+
+    def send(self, msg: Any, link: Link | None = None) -> None:
+        """Send ``msg`` on ``link``, or on every link; logged once."""
+        packet = b""
+        for each in (link,) if link is not None else self.links:
+            packet = packet or each.send(msg)
+        if packet:
+            self._log(packet)
+            self.counts.sent += 1
+
+    def statustext(self, text: str, severity: int = m.MAV_SEVERITY_INFO) -> None:
+        """``text`` on every link, in chunks when it is longer than one STATUSTEXT."""
+        self._chunk_id = self._chunk_id % 65535 + 1
+        for msg in statustext_chunks(text, severity, self._chunk_id):
+            self.send(msg)
+
+    def tlog(self) -> bytes:
+        """The telemetry log so far."""
+        return b"".join(self._tlog or [])
+
+    # the vehicle
+    def _event(self, event: LiveEvent) -> None:
+        self.statustext(event.text, _SEVERITY.get(event.kind, m.MAV_SEVERITY_INFO))
+        if event.kind == "reached" and event.waypoint >= 0:
+            self.send(m.MAVLink_mission_item_reached_message(self.telemetry.mission_seq(event.waypoint)))
+
+    def tick(self) -> None:
+        """One T_s of the vehicle, its events and its streams."""
+        vehicle = self.vehicle
+        vehicle.step()
+        self.counts.ticks += 1
+        self._flew = self._flew or vehicle.armed
+        for event in vehicle.events():
+            self._event(event)
+        now = vehicle.time_s
+        if vehicle.current_waypoint != self._current:
+            self._current = vehicle.current_waypoint
+            self.send(self.telemetry.mission_current())
+        for msg_id in self.streams.due(now):
+            msg = self.telemetry.build(msg_id)
+            if msg is not None:
+                self.send(msg)
+        for service in self.services:
+            for msg in service.tick(now):
+                self.send(msg)
+
+    def finished_flight(self) -> bool:
+        """The vehicle has flown, landed and disarmed, or the flight was lost."""
+        v = self.vehicle
+        return bool(v.lost) or (self._flew and not v.armed and v.landed_state == LandedState.ON_GROUND)
+
+    # receiving
+    def poll(self) -> None:
+        """Every message waiting on every link, dispatched."""
+        for link in self.links:
+            for msg in link.receive():
+                self._dispatch(link, msg)
+
+    def _addressed_elsewhere(self, msg: Any) -> bool:
+        target = getattr(msg, "target_system", 0)
+        component = getattr(msg, "target_component", 0)
+        return target not in (0, self.system_id) or component not in (0, m.MAV_COMP_ID_AUTOPILOT1)
+
+    def _dispatch(self, link: Link, msg: Any) -> None:
+        kind = msg.get_type()
+        if kind == "BAD_DATA":
+            self.counts.garbage += 1
+            return
+        self.counts.received += 1
+        self._log(bytes(msg.get_msgbuf()))
+        notice = link.heard(msg, time.monotonic())
+        if notice:
+            self._notice(notice)
+        if msg.get_srcSystem() == self.system_id or self._addressed_elsewhere(msg):
+            self.counts.other_system += 1
+            return
+        if kind in _COMMANDS:
+            self._command(link, msg)
+        elif kind == "MANUAL_CONTROL":
+            self._sticks(msg)
+        else:
+            for service in self.services:
+                if service.handles(kind):
+                    for reply in service.receive(msg, self.vehicle.time_s):
+                        self.send(reply, link)
+
+    def _command(self, link: Link, msg: Any) -> None:
+        command = command_from(msg)
+        outcome = self.commands.handle(command)
+        self.send(
+            m.MAVLink_command_ack_message(
+                command.command, outcome.result, 0, 0, msg.get_srcSystem(), msg.get_srcComponent()
+            ),
+            link,
+        )
+        if outcome.reason:
+            self.statustext(outcome.reason, m.MAV_SEVERITY_WARNING)
+        for msg_id in outcome.replies:
+            reply = self.telemetry.build(msg_id)
+            if reply is not None:
+                self.send(reply, link)
+
+    def _sticks(self, msg: Any) -> None:
+        def axis(value: int, neutral: float, low: float) -> float:
+            if value == INT16_MAX:
+                return neutral
+            return max(low, min(1.0, value / STICK_FULL_SCALE))
+
+        self.vehicle.sticks(axis(msg.x, 0.0, -1.0), axis(msg.y, 0.0, -1.0), axis(msg.z, 0.5, 0.0),
+                            axis(msg.r, 0.0, -1.0))
+
+    # the run
+    def _notice(self, line: str) -> None:
+        if self.notices is not None:
+            print(line, file=self.notices, flush=True)
+
+    def dropped_signatures(self) -> int:
+        return sum(link.dropped_signatures() for link in self.links)
+
+    def status_line(self) -> str:
+        v = self.vehicle
+        vx, vy, vz = (float(c) for c in v.velocity_ned_mps)
+        speed = math.sqrt(vx * vx + vy * vy + vz * vz)
+        alt = -float(v.position_ned_m[2])
+        clients = sum(len(link.clients) for link in self.links)
+        c = self.counts
+        return (
+            f"t {v.time_s:8.2f} s  {v.flight_mode.value:<8} {v.fsm_mode.label:<12} alt {alt:6.2f} m  "
+            f"speed {speed:5.2f} m/s  clients {clients}  dropped {self.dropped_signatures()} unsigned, "
+            f"{c.garbage} garbage  missed deadlines {c.missed_deadlines}"
+        )
+
+    def _wall_second(self) -> None:
+        now = time.monotonic()
+        for link in self.links:
+            for line in link.silent(now):
+                self._notice(line)
+        if self.status is not None:
+            print(self.status_line(), file=self.status, flush=True)
+
+    def _wait_until(self, deadline: float) -> None:
+        """Poll the links until the wall-clock ``deadline``, waking as soon as one has data."""
+        sockets = [link.connection.fd for link in self.links]
+        while True:
+            self.poll()
+            left = deadline - time.perf_counter()
+            if left <= 0.0:
+                return
+            select.select(sockets, [], [], left)
+
+    def run(
+        self, once: bool = False, max_time_s: float = math.inf, stop: Callable[[], str] = lambda: ""
+    ) -> str:
+        """Tick until ``stop()`` names a reason, the flight is over (``once``) or the time is up;
+        the reason ("landed", "lost", "time", or stop's)."""
+        period = 0.0 if self.speedup is None else self.vehicle.ts / self.speedup
+        wall0 = time.perf_counter()
+        next_second = time.monotonic() + STATUS_PERIOD_S
+        while True:
+            self.tick()
+            if once and self.finished_flight():
+                return "lost" if self.vehicle.lost else "landed"
+            if self.vehicle.time_s >= max_time_s:
+                return "time"
+            if period > 0.0:
+                deadline = wall0 + self.counts.ticks * period
+                late = time.perf_counter() - deadline
+                if late > 0.0:
+                    self.counts.missed_deadlines += 1
+                    self.counts.worst_late_ms = max(self.counts.worst_late_ms, 1000.0 * late)
+                    self.poll()
+                else:
+                    self._wait_until(deadline)
+            else:
+                self.poll()
+            if time.monotonic() >= next_second:
+                next_second += STATUS_PERIOD_S
+                self._wall_second()
+            reason = stop()
+            if reason:
+                return reason

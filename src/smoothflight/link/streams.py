@@ -1,0 +1,319 @@
+"""Telemetry: the messages the vehicle streams, at PX4 simulator rates on the simulated clock.
+
+:class:`Streams` is the schedule (message id → interval, changed by SET_MESSAGE_INTERVAL);
+:class:`Telemetry` builds each message from the live vehicle's state. Every time field is the
+vehicle's simulated boot time (``time_boot_ms = round(1000 t)``), so a client at any speedup sees
+rates and timestamps that agree with each other.
+
+Positions: the vehicle flies in the mission's local NED frame at home; GLOBAL_POSITION_INT and
+HOME_POSITION carry it as WGS-84 through ``formats.geodesy`` (pymap3d), altitudes above mean sea
+level and relative to home. With the EKF on board, GLOBAL_POSITION_INT and LOCAL_POSITION_NED
+report the estimate x̂ (what a PX4 vehicle reports: its own belief), without it the true state.
+
+Fuel: the plant burns fuel mass; BATTERY_STATUS (function PROPULSION, type UNKNOWN, no cell
+voltages) and SYS_STATUS.battery_remaining give the fuel left as a percentage of the fuel on
+board at boot, the only propulsion-energy figure ground stations show.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+from pymavlink.dialects.v20 import common as m
+
+from smoothflight import __version__
+from smoothflight.formats.geodesy import to_geodetic
+from smoothflight.link.modes import custom_mode
+from smoothflight.mission import Home
+from smoothflight.sim.live import LiveVehicle
+
+__all__ = [
+    "DEFAULT_RATES_HZ",
+    "PX4_SITL_HOME",
+    "SENSOR_BITS",
+    "Streams",
+    "Telemetry",
+    "statustext_chunks",
+]
+
+PX4_SITL_HOME = Home(47.397742, 8.545594, 488.0)
+"""PX4's simulator default home, for a mission without one."""
+
+DEFAULT_RATES_HZ = {
+    m.MAVLINK_MSG_ID_HEARTBEAT: 1.0,
+    m.MAVLINK_MSG_ID_SYS_STATUS: 1.0,
+    m.MAVLINK_MSG_ID_EXTENDED_SYS_STATE: 1.0,
+    m.MAVLINK_MSG_ID_GLOBAL_POSITION_INT: 5.0,
+    m.MAVLINK_MSG_ID_LOCAL_POSITION_NED: 1.0,
+    m.MAVLINK_MSG_ID_ATTITUDE: 15.0,
+    m.MAVLINK_MSG_ID_VFR_HUD: 4.0,
+    m.MAVLINK_MSG_ID_HOME_POSITION: 0.5,
+    m.MAVLINK_MSG_ID_BATTERY_STATUS: 0.5,
+    m.MAVLINK_MSG_ID_RAW_RPM: 2.0,
+    m.MAVLINK_MSG_ID_SERVO_OUTPUT_RAW: 1.0,
+    # PX4's mission manager sends MISSION_CURRENT by itself, not as a configured stream.
+    m.MAVLINK_MSG_ID_MISSION_CURRENT: 1.0,
+}
+"""PX4's simulator defaults (its MAVLink "normal" mode) for the messages this vehicle has."""
+
+GPS_RAW_INT_HZ = 1.0
+"""GPS_RAW_INT, streamed when the vehicle flies on the EKF (it has a GPS receiver then)."""
+
+SENSOR_BITS = {
+    "gyro": m.MAV_SYS_STATUS_SENSOR_3D_GYRO,
+    "accel": m.MAV_SYS_STATUS_SENSOR_3D_ACCEL,
+    "mag": m.MAV_SYS_STATUS_SENSOR_3D_MAG,
+    "baro": m.MAV_SYS_STATUS_SENSOR_ABSOLUTE_PRESSURE,
+    "gps": m.MAV_SYS_STATUS_SENSOR_GPS,
+}
+"""The live vehicle's sensor names → SYS_STATUS bits."""
+
+CAPABILITIES = (
+    m.MAV_PROTOCOL_CAPABILITY_MISSION_FLOAT
+    | m.MAV_PROTOCOL_CAPABILITY_PARAM_FLOAT
+    | m.MAV_PROTOCOL_CAPABILITY_MISSION_INT
+    | m.MAV_PROTOCOL_CAPABILITY_COMMAND_INT
+    | m.MAV_PROTOCOL_CAPABILITY_MAVLINK2
+)
+"""AUTOPILOT_VERSION.capabilities: what the vehicle implements."""
+
+STATUSTEXT_BYTES = 50
+UINT16_MAX = 65535
+PWM_CENTRE_US = 1500.0
+PWM_HALF_RANGE_US = 500.0
+"""δ ∈ [−1, 1] shown as a servo pulse of 1000…2000 µs."""
+
+
+def _version_word() -> int:
+    """PX4's version packing: major << 24 | minor << 16 | patch << 8 | 255 (a release)."""
+    parts = [int(p) if p.isdigit() else 0 for p in __version__.split(".")[:3]]
+    parts += [0] * (3 - len(parts))
+    return parts[0] << 24 | parts[1] << 16 | parts[2] << 8 | 255
+
+
+class Streams:
+    """Which message ids are due at simulated time t; each id has an interval or is off."""
+
+    def __init__(self, rates_hz: dict[int, float]) -> None:
+        self._default = {msg_id: 1.0 / hz for msg_id, hz in rates_hz.items()}
+        self._interval = dict(self._default)
+        self._next = dict.fromkeys(self._interval, 0.0)
+        self._earliest = 0.0
+
+    def interval_s(self, msg_id: int) -> float:
+        """The interval of ``msg_id``'s stream, 0.0 when it is off."""
+        return self._interval.get(msg_id, 0.0)
+
+    def set_interval(self, msg_id: int, interval_us: float, now_s: float) -> None:
+        """SET_MESSAGE_INTERVAL: −1 stops the stream, 0 restores the default, else the interval in µs."""
+        if interval_us < 0:
+            self._interval.pop(msg_id, None)
+            self._next.pop(msg_id, None)
+        else:
+            interval = self._default.get(msg_id, 0.0) if interval_us == 0 else interval_us * 1e-6
+            if interval <= 0.0:
+                self._interval.pop(msg_id, None)
+                self._next.pop(msg_id, None)
+            else:
+                self._interval[msg_id] = interval
+                self._next[msg_id] = now_s
+        self._earliest = min(self._next.values(), default=math.inf)
+
+    def due(self, now_s: float) -> list[int]:
+        """The ids due at ``now_s``, each scheduled one interval on (or from now, if it fell behind)."""
+        if now_s < self._earliest:
+            return []
+        due = []
+        for msg_id, at in self._next.items():
+            if at <= now_s:
+                due.append(msg_id)
+                interval = self._interval[msg_id]
+                following = at + interval
+                self._next[msg_id] = following if following > now_s else now_s + interval
+        self._earliest = min(self._next.values(), default=math.inf)
+        return due
+
+
+def statustext_chunks(text: str, severity: int, chunk_id: int) -> list[Any]:
+    """STATUSTEXT messages carrying ``text``: one if it fits 50 bytes, else chunks sharing ``chunk_id``."""
+    data = text.encode("utf-8")
+    if len(data) <= STATUSTEXT_BYTES:
+        return [m.MAVLink_statustext_message(severity, data, 0, 0)]
+    pieces: list[bytes] = []
+    while data:
+        cut = min(STATUSTEXT_BYTES, len(data))
+        # Never split a UTF-8 sequence: back up to a byte that starts a character.
+        while cut < len(data) and (data[cut] & 0xC0) == 0x80:
+            cut -= 1
+        pieces.append(data[:cut])
+        data = data[cut:]
+    if len(pieces[-1]) == STATUSTEXT_BYTES:
+        pieces.append(b"")  # the last chunk must carry the terminating NUL
+    return [m.MAVLink_statustext_message(severity, p, chunk_id, seq) for seq, p in enumerate(pieces)]
+
+
+def _wrap_pi(angle: float) -> float:
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+class Telemetry:
+    """Builds the vehicle's messages from its state now; ``build(msg_id)`` is None for an id it has not."""
+
+    def __init__(self, vehicle: LiveVehicle, home: Home, system_id: int) -> None:
+        self.vehicle = vehicle
+        self.home = home
+        self.system_id = system_id
+        self.fuel_at_boot_kg = float(vehicle.fuel_kg)
+        self.mission_seq: Callable[[int], int] = lambda waypoint: waypoint
+        self.mission_total: Callable[[], int] = lambda: 0 if vehicle.mission is None else len(
+            vehicle.mission.waypoints
+        )
+        self.mission_state: Callable[[], int] = lambda: m.MISSION_STATE_UNKNOWN
+        self._builders: dict[int, Callable[[], Any]] = {
+            m.MAVLINK_MSG_ID_HEARTBEAT: self.heartbeat,
+            m.MAVLINK_MSG_ID_SYS_STATUS: self.sys_status,
+            m.MAVLINK_MSG_ID_EXTENDED_SYS_STATE: self.extended_sys_state,
+            m.MAVLINK_MSG_ID_GLOBAL_POSITION_INT: self.global_position_int,
+            m.MAVLINK_MSG_ID_LOCAL_POSITION_NED: self.local_position_ned,
+            m.MAVLINK_MSG_ID_ATTITUDE: self.attitude,
+            m.MAVLINK_MSG_ID_VFR_HUD: self.vfr_hud,
+            m.MAVLINK_MSG_ID_HOME_POSITION: self.home_position,
+            m.MAVLINK_MSG_ID_BATTERY_STATUS: self.battery_status,
+            m.MAVLINK_MSG_ID_RAW_RPM: self.raw_rpm,
+            m.MAVLINK_MSG_ID_SERVO_OUTPUT_RAW: self.servo_output_raw,
+            m.MAVLINK_MSG_ID_MISSION_CURRENT: self.mission_current,
+            m.MAVLINK_MSG_ID_AUTOPILOT_VERSION: self.autopilot_version,
+            m.MAVLINK_MSG_ID_GPS_RAW_INT: self.gps_raw_int,
+        }
+        home_lat, home_lon, _ = to_geodetic(home, 0.0, 0.0, 0.0)
+        self._home_e7 = (round(float(home_lat) * 1e7), round(float(home_lon) * 1e7))
+
+    def has(self, msg_id: int) -> bool:
+        return msg_id in self._builders
+
+    def build(self, msg_id: int) -> Any | None:
+        builder = self._builders.get(msg_id)
+        return None if builder is None else builder()
+
+    # the clock
+    def _ms(self) -> int:
+        return round(1000.0 * self.vehicle.time_s)
+
+    def _us(self) -> int:
+        return round(1e6 * self.vehicle.time_s)
+
+    def _position(self) -> tuple[float, float, float]:
+        estimate = self.vehicle.estimate_ned_m
+        x, y, z = self.vehicle.position_ned_m if estimate is None else estimate
+        return float(x), float(y), float(z)
+
+    def _fuel_percent(self) -> int:
+        if self.fuel_at_boot_kg <= 0.0:
+            return -1
+        return max(0, min(100, round(100.0 * float(self.vehicle.fuel_kg) / self.fuel_at_boot_kg)))
+
+    # the messages
+    def heartbeat(self) -> Any:
+        v = self.vehicle
+        base = m.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | (m.MAV_MODE_FLAG_SAFETY_ARMED if v.armed else 0)
+        status = m.MAV_STATE_EMERGENCY if v.lost else m.MAV_STATE_ACTIVE if v.armed else m.MAV_STATE_STANDBY
+        return m.MAVLink_heartbeat_message(
+            m.MAV_TYPE_HELICOPTER, m.MAV_AUTOPILOT_PX4, base, custom_mode(v.flight_mode), status, 3
+        )
+
+    def sys_status(self) -> Any:
+        present = 0
+        healthy = 0
+        for name, ok in self.vehicle.sensors_healthy.items():
+            bit = SENSOR_BITS.get(name, 0)
+            present |= bit
+            healthy |= bit if ok else 0
+        return m.MAVLink_sys_status_message(
+            present, present, healthy, 0, UINT16_MAX, -1, self._fuel_percent(), 0, 0, 0, 0, 0, 0
+        )
+
+    def extended_sys_state(self) -> Any:
+        landed = int(self.vehicle.landed_state)
+        return m.MAVLink_extended_sys_state_message(m.MAV_VTOL_STATE_UNDEFINED, landed)
+
+    def global_position_int(self) -> Any:
+        x, y, z = self._position()
+        lat, lon, alt = to_geodetic(self.home, x, y, -z)
+        vx, vy, vz = (float(c) for c in self.vehicle.velocity_ned_mps)
+        heading = math.degrees(float(self.vehicle.attitude_rad[2])) % 360.0
+        return m.MAVLink_global_position_int_message(
+            self._ms(), round(float(lat) * 1e7), round(float(lon) * 1e7), round(float(alt) * 1000.0),
+            round(-z * 1000.0), round(vx * 100.0), round(vy * 100.0), round(vz * 100.0),
+            round(heading * 100.0) % 36000,
+        )
+
+    def local_position_ned(self) -> Any:
+        x, y, z = self._position()
+        vx, vy, vz = (float(c) for c in self.vehicle.velocity_ned_mps)
+        return m.MAVLink_local_position_ned_message(self._ms(), x, y, z, vx, vy, vz)
+
+    def attitude(self) -> Any:
+        phi, theta, psi = (float(a) for a in self.vehicle.attitude_rad)
+        p, q, r = (float(w) for w in self.vehicle.rates_rad_s)
+        return m.MAVLink_attitude_message(self._ms(), phi, theta, _wrap_pi(psi), p, q, r)
+
+    def vfr_hud(self) -> Any:
+        v = self.vehicle
+        vx, vy, vz = (float(c) for c in v.velocity_ned_mps)
+        ground = math.hypot(vx, vy)
+        heading = round(math.degrees(float(v.attitude_rad[2])) % 360.0) % 360
+        # The collective is what sets the lift: shown as the throttle a multirotor pilot reads.
+        collective = float(v.controls[0])
+        throttle = max(0, min(100, round(50.0 * (collective + 1.0))))
+        _, _, z = self._position()
+        return m.MAVLink_vfr_hud_message(ground, ground, heading, throttle, self.home.alt_amsl_m - z, -vz)
+
+    def home_position(self) -> Any:
+        lat, lon = self._home_e7
+        return m.MAVLink_home_position_message(
+            lat, lon, round(self.home.alt_amsl_m * 1000.0), 0.0, 0.0, 0.0, [1.0, 0.0, 0.0, 0.0],
+            0.0, 0.0, 0.0, self._us(),
+        )
+
+    def battery_status(self) -> Any:
+        return m.MAVLink_battery_status_message(
+            0, m.MAV_BATTERY_FUNCTION_PROPULSION, m.MAV_BATTERY_TYPE_UNKNOWN, 32767, [UINT16_MAX] * 10,
+            -1, -1, -1, self._fuel_percent(),
+        )
+
+    def raw_rpm(self) -> Any:
+        return m.MAVLink_raw_rpm_message(0, float(self.vehicle.rotor_speed_rad_s) * 60.0 / (2.0 * math.pi))
+
+    def servo_output_raw(self) -> Any:
+        pulses = [
+            max(0, min(UINT16_MAX, round(PWM_CENTRE_US + PWM_HALF_RANGE_US * float(d))))
+            for d in list(self.vehicle.controls)[:5]
+        ]
+        pulses += [0] * (8 - len(pulses))
+        return m.MAVLink_servo_output_raw_message(self._us() % 2**32, 0, *pulses)
+
+    def mission_current(self) -> Any:
+        return m.MAVLink_mission_current_message(
+            self.mission_seq(self.vehicle.current_waypoint), self.mission_total(), self.mission_state(), 0
+        )
+
+    def autopilot_version(self) -> Any:
+        return m.MAVLink_autopilot_version_message(
+            CAPABILITIES, _version_word(), 0, 0, 0, [0] * 8, [0] * 8, [0] * 8, 0, 0, self.system_id
+        )
+
+    def gps_raw_int(self) -> Any | None:
+        estimate = self.vehicle.estimate_ned_m
+        if estimate is None:
+            return None
+        x, y, z = (float(c) for c in self.vehicle.position_ned_m)
+        lat, lon, alt = to_geodetic(self.home, x, y, -z)
+        vx, vy, _ = (float(c) for c in self.vehicle.velocity_ned_mps)
+        course = math.degrees(math.atan2(vy, vx)) % 360.0
+        return m.MAVLink_gps_raw_int_message(
+            self._us(), m.GPS_FIX_TYPE_3D_FIX, round(float(lat) * 1e7), round(float(lon) * 1e7),
+            round(float(alt) * 1000.0), UINT16_MAX, UINT16_MAX, round(100.0 * math.hypot(vx, vy)),
+            round(100.0 * course) % 36000, 255,
+        )
