@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from smoothflight.errors import MissionError
-from smoothflight.formats import import_mission, load_mission
+from smoothflight.formats import import_mission, load_mission, mavlink
 from tests.formats.hand_geodesy import HAND_M, east_m, north_m
 
 FIXTURES = Path(__file__).parent / "fixtures"
@@ -287,3 +287,44 @@ def test_items_after_the_landing_are_reported(tmp_path):
     imported = import_mission(_write(tmp_path, _plan(items)))
     assert [w.alt for w in imported.mission.waypoints] == [0, 10, 0]
     assert imported.warnings == ("item 3: NAV_WAYPOINT (16) comes after the landing: not flown",)
+
+
+def test_each_waypoint_names_the_items_that_placed_it():
+    imported = import_mission(FIXTURES / "survey_loop.plan")
+    # indices into mission.items (item k is index k - 1): the ground start, the mid-leg pass and
+    # the point above the RTL landing come from no item; the jump flies items 2, 4, 5 again
+    assert imported.waypoint_items == ((), (0,), (), (1,), (3,), (4,), (1,), (3,), (4,), (), (8,))
+    assert len(imported.waypoint_items) == len(imported.mission.waypoints)
+
+
+def test_a_stop_merged_into_the_takeoff_names_both_items(tmp_path):
+    items = [TAKEOFF, _item(19, [4, 0, 0, None, 0, 0, 10]), _item(21, [0, 0, 0, None, 47.3987, 8.5456, 0])]
+    imported = import_mission(_write(tmp_path, _plan(items)))
+    assert imported.waypoint_items[1] == (0, 1)
+    assert imported.waypoint_items[-1] == (2,)
+
+
+@pytest.mark.parametrize(
+    ("item", "param"),
+    [
+        (_item(16, [-1, 0, 0, None, 47.3987, 8.5456, 10]), 1),
+        (_item(178, [1, -3, -1, 0, 0, 0, 0], frame=2), 2),
+        (_item(16, [0, 0, 0, None, 91.0, 8.5456, 10]), 5),
+        (_item(16, [0, 0, 0, None, 47.3987, 181.0, 10]), 6),
+        (_item(177, [9, 1, 0, 0, 0, 0, 0], frame=2), 1),
+        (_item(177, [1, 0.5, 0, 0, 0, 0, 0], frame=2), 2),
+    ],
+)
+def test_param_rules_name_the_param(tmp_path, item, param):
+    with pytest.raises(mavlink.ItemParamError) as caught:
+        import_mission(_write(tmp_path, _plan([TAKEOFF, item])))
+    assert caught.value.param == param
+
+
+def test_a_takeoff_to_the_ground_names_param_7_and_terrain_frames_are_frame_errors(tmp_path):
+    with pytest.raises(mavlink.ItemParamError) as caught:
+        import_mission(_write(tmp_path, _plan([_item(22, [0, 0, 0, None, 0, 0, 0])])))
+    assert caught.value.param == 7
+    with pytest.raises(mavlink.ItemFrameError):
+        terrain = _item(16, [0, 0, 0, None, 47.3, 8.5, 10], frame=10)
+        import_mission(_write(tmp_path, _plan([TAKEOFF, terrain])))

@@ -125,6 +125,16 @@ POSITION_COMMANDS = frozenset(
 )
 """Commands whose params 5–7 this module reads as a position."""
 
+WAYPOINT_COMMANDS = frozenset({MavCmd.NAV_WAYPOINT, MavCmd.NAV_SPLINE_WAYPOINT, MavCmd.NAV_LOITER_TIME})
+"""The commands a list may start with when the vehicle takes off by itself (``takeoff_alt_m``)."""
+
+FLOWN_COMMANDS = POSITION_COMMANDS | {
+    MavCmd.NAV_RETURN_TO_LAUNCH,
+    MavCmd.DO_JUMP,
+    MavCmd.DO_CHANGE_SPEED,
+}
+"""Every command :func:`translate` flies; any other item is a warning (an error when strict)."""
+
 SPEED_TYPE_AIRSPEED = 0
 SPEED_TYPE_GROUNDSPEED = 1
 SPEED_NO_CHANGE = -1.0
@@ -143,6 +153,18 @@ SAME_POINT_M = 1e-3
 
 TAKEOFF_OFFSET_M = 1.0
 """A NAV_TAKEOFF position further than this from home is reported: the takeoff climbs above home."""
+
+
+class ItemParamError(MissionError):
+    """A mission item whose param ``param`` (1-7; 5-7 are x, y, z) breaks a rule."""
+
+    def __init__(self, source: str, rule: str, item: str | None, param: int) -> None:
+        super().__init__(source, rule, item)
+        self.param = param
+
+
+class ItemFrameError(MissionError):
+    """A mission item in a frame that is not defined or cannot place its command."""
 
 
 @dataclass(frozen=True)
@@ -167,6 +189,10 @@ class MissionSource:
     name: str
     speed_mps: float = QGC_HOVER_SPEED_MPS
     home_where: str = "home"
+    takeoff_alt_m: float | None = None
+    """None: the list must start with a NAV_TAKEOFF. A height (m): a list whose first navigation
+    item is a waypoint takes off first, vertically above home, to this height or the item's
+    altitude if higher (PX4's mission rule for a vehicle on the ground)."""
 
 
 @dataclass(frozen=True)
@@ -175,6 +201,11 @@ class ImportedMission:
 
     mission: Mission
     warnings: tuple[str, ...] = ()
+    waypoint_items: tuple[tuple[int, ...], ...] = ()
+    """Per waypoint of ``mission``, the indices into the source's items of the navigation items
+    that put it there (a waypoint merges the items at one place; empty for the points the
+    translation adds: the ground start, a mid-leg point, the point above a landing). Empty when
+    the mission was not translated from items."""
 
 
 def command_name(command: int) -> str:
@@ -195,7 +226,7 @@ def frame_name(frame: int) -> str:
 def check_frame(frame: int, source: str, where: str) -> None:
     """Refuse a frame number MAVLink does not define (reserved ones included)."""
     if frame not in MavFrame._value2member_map_:
-        raise MissionError(source, f"unknown frame {frame} (MAV_FRAME defines 0-12, 20, 21)", where)
+        raise ItemFrameError(source, f"unknown frame {frame} (MAV_FRAME defines 0-12, 20, 21)", where)
 
 
 @dataclass
@@ -206,6 +237,7 @@ class _Point:
     v: float
     hover: float
     label: str
+    items: tuple[int, ...] = ()
 
 
 @dataclass
@@ -218,14 +250,25 @@ class _Track:
     def current(self) -> _Point | None:
         return self.points[-1] if self.points else None
 
-    def takeoff(self, alt: float, label: str) -> None:
+    def takeoff(self, alt: float, label: str, items: tuple[int, ...]) -> None:
         self.points = [
             _Point(0.0, 0.0, 0.0, 0.0, 0.0, f"{label} (ground start)"),
-            _Point(0.0, 0.0, alt, 0.0, 0.0, f"{label} (top of takeoff)"),
+            _Point(0.0, 0.0, alt, 0.0, 0.0, f"{label} (top of takeoff)", items),
         ]
 
-    def add(self, x: float, y: float, alt: float, v: float, hover: float, label: str, speed: float) -> None:
-        """Fly to (x, y, alt) with speed v (0 = stop there for ``hover`` seconds)."""
+    def add(
+        self,
+        x: float,
+        y: float,
+        alt: float,
+        v: float,
+        hover: float,
+        label: str,
+        speed: float,
+        items: tuple[int, ...] = (),
+    ) -> None:
+        """Fly to (x, y, alt) with speed v (0 = stop there for ``hover`` seconds); ``items`` are
+        the indices of the items this point comes from."""
         last = self.points[-1]
         if math.dist((last.x, last.y, last.alt), (x, y, alt)) < SAME_POINT_M:
             if v == 0.0 or last.v == 0.0:
@@ -233,15 +276,17 @@ class _Track:
             else:
                 last.v = v
             last.label = f"{last.label} + {label}"
+            last.items += items
         else:
-            self.points.append(_Point(x, y, alt, v, hover, label))
+            self.points.append(_Point(x, y, alt, v, hover, label, items))
         self._pass_between_stops(speed)
 
-    def land(self, x: float, y: float, label: str, speed: float) -> None:
-        """Fly at the current altitude to above (x, y), stop, and descend to the ground."""
+    def land(self, x: float, y: float, label: str, speed: float, items: tuple[int, ...]) -> None:
+        """Fly at the current altitude to above (x, y), stop, and descend to the ground; the
+        touchdown is the point of the landing item."""
         self.add(x, y, self.points[-1].alt, 0.0, 0.0, label, speed)
         above = self.points[-1]
-        self.points.append(_Point(above.x, above.y, 0.0, 0.0, 0.0, f"{label} (touchdown)"))
+        self.points.append(_Point(above.x, above.y, 0.0, 0.0, 0.0, f"{label} (touchdown)", items))
 
     def _pass_between_stops(self, speed: float) -> None:
         # §5: two successive flight waypoints cannot both have zero speed; the vehicle still flies
@@ -278,8 +323,10 @@ def _position(
                 src.source, f"{frame_name(frame)} is geodetic but the file has no home position", item.label
             )
         lat, lon = _finite(p5), _finite(p6)
-        if not -90.0 <= lat <= 90.0 or not -180.0 <= lon <= 180.0:
-            raise MissionError(src.source, f"latitude {lat} / longitude {lon} out of range", item.label)
+        if not -90.0 <= lat <= 90.0:
+            raise ItemParamError(src.source, f"latitude {lat} / longitude {lon} out of range", item.label, 5)
+        if not -180.0 <= lon <= 180.0:
+            raise ItemParamError(src.source, f"latitude {lat} / longitude {lon} out of range", item.label, 6)
         if lat == 0.0 and lon == 0.0:
             x, y = (current.x, current.y) if current is not None else (0.0, 0.0)
         else:
@@ -294,19 +341,19 @@ def _position(
     if frame in (MavFrame.LOCAL_NED, MavFrame.LOCAL_ENU):
         for number, value in zip((5, 6, 7), (p5, p6, p7), strict=True):
             if math.isnan(value):
-                raise MissionError(
-                    src.source, f"param {number} must be a number in a local frame", item.label
+                raise ItemParamError(
+                    src.source, f"param {number} must be a number in a local frame", item.label, number
                 )
         if frame == MavFrame.LOCAL_NED:
             return p5, p6, -p7
         return p6, p5, p7
     if frame in (MavFrame.GLOBAL_TERRAIN_ALT, MavFrame.GLOBAL_TERRAIN_ALT_INT):
-        raise MissionError(
+        raise ItemFrameError(
             src.source,
             f"{frame_name(frame)}: altitude above terrain needs a terrain model; not supported",
             item.label,
         )
-    raise MissionError(
+    raise ItemFrameError(
         src.source, f"{frame_name(frame)} cannot place {command_name(item.command)}", item.label
     )
 
@@ -314,23 +361,28 @@ def _position(
 def _hold(item: MissionItem, src: MissionSource) -> float:
     hold = _finite(item.params[0])
     if hold < 0.0:
-        raise MissionError(src.source, f"hold time (param 1) must not be negative, got {hold}", item.label)
+        raise ItemParamError(
+            src.source, f"hold time (param 1) must not be negative, got {hold}", item.label, 1
+        )
     return hold
 
 
 def _jump_target(item: MissionItem, targets: dict[int, int], src: MissionSource) -> tuple[int, int]:
     target, repeat = item.params[0], item.params[1]
     if math.isnan(target) or target != int(target) or int(target) not in targets:
-        raise MissionError(src.source, f"DO_JUMP target {target} is not an item of this mission", item.label)
+        raise ItemParamError(
+            src.source, f"DO_JUMP target {target} is not an item of this mission", item.label, 1
+        )
     if math.isnan(repeat) or repeat != int(repeat):
-        raise MissionError(
-            src.source, f"DO_JUMP repeat count must be a whole number, got {repeat}", item.label
+        raise ItemParamError(
+            src.source, f"DO_JUMP repeat count must be a whole number, got {repeat}", item.label, 2
         )
     if repeat < 0:
-        raise MissionError(
+        raise ItemParamError(
             src.source,
             f"DO_JUMP repeat {int(repeat)} repeats forever: a finite plan cannot fly it",
             item.label,
+            2,
         )
     return targets[int(target)], int(repeat)
 
@@ -345,8 +397,8 @@ def _new_speed(item: MissionItem, speed: float, src: MissionSource) -> float | N
     if value == SPEED_DEFAULT:
         return src.speed_mps
     if value <= 0.0:
-        raise MissionError(
-            src.source, f"DO_CHANGE_SPEED speed (param 2) must be positive, got {value}", item.label
+        raise ItemParamError(
+            src.source, f"DO_CHANGE_SPEED speed (param 2) must be positive, got {value}", item.label, 2
         )
     return value
 
@@ -405,10 +457,12 @@ def translate(src: MissionSource, strict: bool = False) -> ImportedMission:
             else:
                 speed = changed
         elif command == MavCmd.NAV_TAKEOFF and track.current is None:
-            warning = _takeoff(item, track, src, label)
+            warning = _takeoff(item, track, src, label, index)
             if warning:
                 unflown.setdefault(index, warning)
         elif command in POSITION_COMMANDS or command == MavCmd.NAV_RETURN_TO_LAUNCH:
+            if track.current is None and src.takeoff_alt_m is not None and command in WAYPOINT_COMMANDS:
+                unflown.setdefault(-1, _implicit_takeoff(item, track, src))
             if track.current is None:
                 raise MissionError(
                     src.source,
@@ -418,13 +472,14 @@ def translate(src: MissionSource, strict: bool = False) -> ImportedMission:
             if command == MavCmd.NAV_TAKEOFF:
                 unflown.setdefault(index, f"{item.label}: a second NAV_TAKEOFF while flying is not flown")
             else:
-                landed = _fly(item, track, speed, src, label)
+                landed = _fly(item, track, speed, src, label, index)
         else:
             unflown.setdefault(index, f"{item.label}: {command_name(command)} is not flown")
         index += 1
     warnings = tuple(unflown[key] for key in sorted(unflown))
-    if strict and warnings:
-        raise MissionError(src.source, f"{warnings[0]} (strict: every item must be flown)")
+    notes = warnings[1:] if -1 in unflown else warnings
+    if strict and notes:
+        raise MissionError(src.source, f"{notes[0]} (strict: every item must be flown)")
     if track.current is None:
         raise MissionError(src.source, "the mission has no NAV_TAKEOFF: nothing to fly")
     points = track.points
@@ -432,15 +487,26 @@ def translate(src: MissionSource, strict: bool = False) -> ImportedMission:
     mission = make_mission(
         src.name, waypoints, home=src.home, source=src.source, labels=[p.label for p in points]
     )
-    return ImportedMission(mission, warnings)
+    return ImportedMission(mission, warnings, tuple(p.items for p in points))
 
 
-def _takeoff(item: MissionItem, track: _Track, src: MissionSource, label: str) -> str:
+def _implicit_takeoff(item: MissionItem, track: _Track, src: MissionSource) -> str:
+    """The vertical takeoff above home of a list that starts with a waypoint (``takeoff_alt_m``)."""
+    minimum = cast("float", src.takeoff_alt_m)
+    _, _, alt = _position(item, None, src.home, src)
+    top = max(minimum, alt)
+    track.takeoff(top, "takeoff", ())
+    return f"no NAV_TAKEOFF: takes off to {top:g} m above home first (at least {minimum:g} m)"
+
+
+def _takeoff(item: MissionItem, track: _Track, src: MissionSource, label: str, index: int) -> str:
     """Ground start at home and the top of the vertical takeoff; returns a warning or ''."""
     x, y, alt = _position(item, None, src.home, src)
     if alt <= 0.0:
-        raise MissionError(src.source, f"takeoff altitude must be above home, got {alt} m", item.label)
-    track.takeoff(alt, label)
+        raise ItemParamError(
+            src.source, f"takeoff altitude must be above home, got {alt} m", item.label, 7
+        )
+    track.takeoff(alt, label, (index,))
     offset = math.hypot(x, y)
     if offset > TAKEOFF_OFFSET_M:
         return (
@@ -449,27 +515,30 @@ def _takeoff(item: MissionItem, track: _Track, src: MissionSource, label: str) -
     return ""
 
 
-def _fly(item: MissionItem, track: _Track, speed: float, src: MissionSource, label: str) -> bool:
-    """One navigation item after the takeoff; True when it ends the flight on the ground."""
+def _fly(
+    item: MissionItem, track: _Track, speed: float, src: MissionSource, label: str, index: int
+) -> bool:
+    """One navigation item (``items[index]``) after the takeoff; True when it ends the flight on
+    the ground."""
     current = track.points[-1]
     command = item.command
     if command == MavCmd.NAV_RETURN_TO_LAUNCH:
-        track.land(0.0, 0.0, label, speed)
+        track.land(0.0, 0.0, label, speed, (index,))
         return True
     x, y, alt = _position(item, current, src.home, src)
     if command == MavCmd.NAV_LAND:
-        track.land(x, y, label, speed)
+        track.land(x, y, label, speed, (index,))
         return True
     if command == MavCmd.NAV_LOITER_TIME:
-        track.add(x, y, alt, 0.0, _hold(item, src), label, speed)
+        track.add(x, y, alt, 0.0, _hold(item, src), label, speed, (index,))
         return False
     hold = _hold(item, src)
     if command == MavCmd.NAV_SPLINE_WAYPOINT:
         label = f"{label} (spline)"
     if hold > 0.0:
-        track.add(x, y, alt, 0.0, hold, label, speed)
+        track.add(x, y, alt, 0.0, hold, label, speed, (index,))
     else:
-        track.add(x, y, alt, speed, 0.0, label, speed)
+        track.add(x, y, alt, speed, 0.0, label, speed, (index,))
     return False
 
 
