@@ -119,9 +119,15 @@ class VehicleEvent(Protocol):
 class MissionVehicle(Protocol):
     """What the protocol reads and commands on the vehicle (``sim.live.LiveVehicle``)."""
 
-    mission: Mission | None
-    flight_mode: FlightModeName
-    current_waypoint: int
+    @property
+    def mission(self) -> Mission | None: ...
+
+    @property
+    def flight_mode(self) -> FlightModeName: ...
+
+    @property
+    def current_waypoint(self) -> int: ...
+
     takeoff_alt_m: float
     cruise_speed_mps: float
 

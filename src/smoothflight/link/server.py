@@ -1,10 +1,11 @@
 """The vehicle loop of ``smoothflight serve``: tick the live vehicle, talk MAVLink between ticks.
 
 One pass of :meth:`VehicleServer.tick`: the vehicle steps one T_s; its new events go out as
-STATUSTEXT (and MISSION_ITEM_REACHED / MISSION_CURRENT); the streams due at the new simulated
-time are sent on every link. The links are polled without blocking: at ``--speedup max`` once a
-tick, paced (real time or N× faster) in the wait for the tick's wall-clock deadline, so a command
-is answered within that wait. A tick that ends after its deadline is counted as missed and the
+STATUSTEXT (and, through the mission protocol, MISSION_ITEM_REACHED and MISSION_CURRENT); a
+change of arming, flight mode or landed state sends HEARTBEAT and EXTENDED_SYS_STATE at once;
+the streams due at the new simulated time are sent on every link. The links are polled without
+blocking: at ``--speedup max`` once a tick, paced (real time or N× faster) in the wait for the
+tick's wall-clock deadline, so a command is answered within that wait. A tick that ends after its deadline is counted as missed and the
 loop carries on from where the schedule is (it does not skip simulated time).
 
 A peer's message is dispatched only when it is whole and valid: garbage, bad CRCs and (with a
@@ -26,17 +27,20 @@ import struct
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Protocol, TextIO
+from typing import Any, TextIO
 
 from pymavlink.dialects.v20 import common as m
 
 from smoothflight.link.commands import CommandHandler, command_from
 from smoothflight.link.links import Link
-from smoothflight.link.streams import DEFAULT_RATES_HZ, GPS_RAW_INT_HZ, Streams, Telemetry, statustext_chunks
+from smoothflight.link.mission_protocol import HANDLED as MISSION_MESSAGES
+from smoothflight.link.mission_protocol import MissionProtocol
+from smoothflight.link.statustext import StatusText
+from smoothflight.link.streams import DEFAULT_RATES_HZ, GPS_RAW_INT_HZ, Streams, Telemetry
 from smoothflight.mission import Home
 from smoothflight.sim.live import LandedState, LiveEvent, LiveVehicle
 
-__all__ = ["STATUS_PERIOD_S", "Counts", "Service", "VehicleServer"]
+__all__ = ["STATUS_PERIOD_S", "Counts", "VehicleServer"]
 
 STATUS_PERIOD_S = 1.0
 """Wall-clock seconds between two status lines (and two checks for silent clients)."""
@@ -48,16 +52,6 @@ INT16_MAX = 32767
 
 _SEVERITY = {"lost": m.MAV_SEVERITY_CRITICAL, "notice": m.MAV_SEVERITY_NOTICE}
 _COMMANDS = frozenset({"COMMAND_LONG", "COMMAND_INT"})
-
-
-class Service(Protocol):
-    """A MAVLink micro-service beside the commands (missions, parameters): messages in → out."""
-
-    def handles(self, msg_type: str) -> bool: ...
-
-    def receive(self, msg: Any, now_s: float) -> list[Any]: ...
-
-    def tick(self, now_s: float) -> list[Any]: ...
 
 
 @dataclass
@@ -83,7 +77,6 @@ class VehicleServer:
         home: Home,
         system_id: int = 1,
         speedup: float | None = 1.0,
-        services: tuple[Service, ...] = (),
         notices: TextIO | None = None,
         status: TextIO | None = None,
         tlog: bool = False,
@@ -92,11 +85,12 @@ class VehicleServer:
         self.links = links
         self.system_id = system_id
         self.speedup = speedup
-        self.services = services
         self.notices = notices
         self.status = status
         self.counts = Counts()
-        self.telemetry = Telemetry(vehicle, home, system_id)
+        self.texts = StatusText()
+        self.mission = MissionProtocol(vehicle, home, system_id, statustext=self.texts)
+        self.telemetry = Telemetry(vehicle, home, system_id, self.mission.current)
         rates = dict(DEFAULT_RATES_HZ)
         if vehicle.estimate_ned_m is not None:
             rates[m.MAVLINK_MSG_ID_GPS_RAW_INT] = GPS_RAW_INT_HZ
@@ -105,9 +99,8 @@ class VehicleServer:
         self.stopped = ""
         self._tlog: list[bytes] | None = [] if tlog else None
         self._tlog_origin_us = int(time.time() * 1e6)
-        self._chunk_id = 0
         self._flew = False
-        self._current = vehicle.current_waypoint
+        self._shown: tuple[bool, str, int] = (vehicle.armed, vehicle.flight_mode, vehicle.landed_state)
 
     # sending
     def _log(self, packet: bytes) -> None:
@@ -126,8 +119,7 @@ class VehicleServer:
 
     def statustext(self, text: str, severity: int = m.MAV_SEVERITY_INFO) -> None:
         """``text`` on every link, in chunks when it is longer than one STATUSTEXT."""
-        self._chunk_id = self._chunk_id % 65535 + 1
-        for msg in statustext_chunks(text, severity, self._chunk_id):
+        for msg in self.texts.messages(severity, text):
             self.send(msg)
 
     def tlog(self) -> bytes:
@@ -137,8 +129,8 @@ class VehicleServer:
     # the vehicle
     def _event(self, event: LiveEvent) -> None:
         self.statustext(event.text, _SEVERITY.get(event.kind, m.MAV_SEVERITY_INFO))
-        if event.kind == "reached" and event.waypoint >= 0:
-            self.send(m.MAVLink_mission_item_reached_message(self.telemetry.mission_seq(event.waypoint)))
+        for msg in self.mission.on_event(event):
+            self.send(msg)
 
     def tick(self) -> None:
         """One T_s of the vehicle, its events and its streams."""
@@ -149,16 +141,19 @@ class VehicleServer:
         for event in vehicle.events():
             self._event(event)
         now = vehicle.time_s
-        if vehicle.current_waypoint != self._current:
-            self._current = vehicle.current_waypoint
-            self.send(self.telemetry.mission_current())
+        shown = (vehicle.armed, vehicle.flight_mode, vehicle.landed_state)
+        if shown != self._shown:
+            # A change of arming, mode or landed state goes out at once, not at the next 1 Hz
+            # message: at a speedup a client would otherwise miss short phases.
+            self._shown = shown
+            self.send(self.telemetry.heartbeat())
+            self.send(self.telemetry.extended_sys_state())
         for msg_id in self.streams.due(now):
             msg = self.telemetry.build(msg_id)
             if msg is not None:
                 self.send(msg)
-        for service in self.services:
-            for msg in service.tick(now):
-                self.send(msg)
+        for msg in self.mission.poll(now):
+            self.send(msg)
 
     def finished_flight(self) -> bool:
         """The vehicle has flown, landed and disarmed, or the flight was lost."""
@@ -194,11 +189,9 @@ class VehicleServer:
             self._command(link, msg)
         elif kind == "MANUAL_CONTROL":
             self._sticks(msg)
-        else:
-            for service in self.services:
-                if service.handles(kind):
-                    for reply in service.receive(msg, self.vehicle.time_s):
-                        self.send(reply, link)
+        elif kind in MISSION_MESSAGES:
+            for reply in self.mission.handle(msg, self.vehicle.time_s):
+                self.send(reply, link)
 
     def _command(self, link: Link, msg: Any) -> None:
         command = command_from(msg)

@@ -35,7 +35,6 @@ __all__ = [
     "SENSOR_BITS",
     "Streams",
     "Telemetry",
-    "statustext_chunks",
 ]
 
 PX4_SITL_HOME = Home(47.397742, 8.545594, 488.0)
@@ -79,7 +78,6 @@ CAPABILITIES = (
 )
 """AUTOPILOT_VERSION.capabilities: what the vehicle implements."""
 
-STATUSTEXT_BYTES = 50
 UINT16_MAX = 65535
 PWM_CENTRE_US = 1500.0
 PWM_HALF_RANGE_US = 500.0
@@ -136,24 +134,6 @@ class Streams:
         return due
 
 
-def statustext_chunks(text: str, severity: int, chunk_id: int) -> list[Any]:
-    """STATUSTEXT messages carrying ``text``: one if it fits 50 bytes, else chunks sharing ``chunk_id``."""
-    data = text.encode("utf-8")
-    if len(data) <= STATUSTEXT_BYTES:
-        return [m.MAVLink_statustext_message(severity, data, 0, 0)]
-    pieces: list[bytes] = []
-    while data:
-        cut = min(STATUSTEXT_BYTES, len(data))
-        # Never split a UTF-8 sequence: back up to a byte that starts a character.
-        while cut < len(data) and (data[cut] & 0xC0) == 0x80:
-            cut -= 1
-        pieces.append(data[:cut])
-        data = data[cut:]
-    if len(pieces[-1]) == STATUSTEXT_BYTES:
-        pieces.append(b"")  # the last chunk must carry the terminating NUL
-    return [m.MAVLink_statustext_message(severity, p, chunk_id, seq) for seq, p in enumerate(pieces)]
-
-
 def _wrap_pi(angle: float) -> float:
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
@@ -161,16 +141,13 @@ def _wrap_pi(angle: float) -> float:
 class Telemetry:
     """Builds the vehicle's messages from its state now; ``build(msg_id)`` is None for an id it has not."""
 
-    def __init__(self, vehicle: LiveVehicle, home: Home, system_id: int) -> None:
+    def __init__(
+        self, vehicle: LiveVehicle, home: Home, system_id: int, mission_current: Callable[[], Any]
+    ) -> None:
         self.vehicle = vehicle
         self.home = home
         self.system_id = system_id
         self.fuel_at_boot_kg = float(vehicle.fuel_kg)
-        self.mission_seq: Callable[[int], int] = lambda waypoint: waypoint
-        self.mission_total: Callable[[], int] = lambda: 0 if vehicle.mission is None else len(
-            vehicle.mission.waypoints
-        )
-        self.mission_state: Callable[[], int] = lambda: m.MISSION_STATE_UNKNOWN
         self._builders: dict[int, Callable[[], Any]] = {
             m.MAVLINK_MSG_ID_HEARTBEAT: self.heartbeat,
             m.MAVLINK_MSG_ID_SYS_STATUS: self.sys_status,
@@ -183,7 +160,7 @@ class Telemetry:
             m.MAVLINK_MSG_ID_BATTERY_STATUS: self.battery_status,
             m.MAVLINK_MSG_ID_RAW_RPM: self.raw_rpm,
             m.MAVLINK_MSG_ID_SERVO_OUTPUT_RAW: self.servo_output_raw,
-            m.MAVLINK_MSG_ID_MISSION_CURRENT: self.mission_current,
+            m.MAVLINK_MSG_ID_MISSION_CURRENT: mission_current,
             m.MAVLINK_MSG_ID_AUTOPILOT_VERSION: self.autopilot_version,
             m.MAVLINK_MSG_ID_GPS_RAW_INT: self.gps_raw_int,
         }
@@ -293,11 +270,6 @@ class Telemetry:
         ]
         pulses += [0] * (8 - len(pulses))
         return m.MAVLink_servo_output_raw_message(self._us() % 2**32, 0, *pulses)
-
-    def mission_current(self) -> Any:
-        return m.MAVLink_mission_current_message(
-            self.mission_seq(self.vehicle.current_waypoint), self.mission_total(), self.mission_state(), 0
-        )
 
     def autopilot_version(self) -> Any:
         return m.MAVLink_autopilot_version_message(
