@@ -5,8 +5,9 @@ STATUSTEXT (and, through the mission protocol, MISSION_ITEM_REACHED and MISSION_
 change of arming, flight mode or landed state sends HEARTBEAT and EXTENDED_SYS_STATE at once;
 the streams due at the new simulated time are sent on every link. The links are polled without
 blocking: at ``--speedup max`` once a tick, paced (real time or N× faster) in the wait for the
-tick's wall-clock deadline, so a command is answered within that wait. A tick that ends after its deadline is counted as missed and the
-loop carries on from where the schedule is (it does not skip simulated time).
+tick's wall-clock deadline, so a command is answered within that wait. A tick that ends after
+its deadline is counted as missed and the loop carries on from where the schedule is (it does
+not skip simulated time).
 
 A peer's message is dispatched only when it is whole and valid: garbage, bad CRCs and (with a
 signing key) unsigned, wrongly signed or replayed messages are dropped by pymavlink's parser and
