@@ -8,7 +8,10 @@ Every wait has a wall-clock timeout: a vehicle that stops answering fails the te
 from __future__ import annotations
 
 import os
+import signal
 import socket
+import subprocess
+import sys
 import threading
 import time
 from collections.abc import Iterator
@@ -70,6 +73,34 @@ def serving(args: list[str], stations: list[Any], timeout_s: float = 120.0) -> I
         yield served
     finally:
         served.thread.join(timeout_s)
+
+
+def free_udp_port() -> int:
+    """A loopback UDP port nobody holds now (for a client that opens its own socket, as MAVSDK)."""
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
+        sock.bind(("127.0.0.1", 0))
+        return int(sock.getsockname()[1])
+
+
+@contextmanager
+def serve_process(args: list[str], timeout_s: float = 120.0) -> Iterator[subprocess.Popen]:
+    """``smoothflight serve ARGS`` as a process of its own; SIGTERM on leaving if still running."""
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))
+    process = subprocess.Popen(
+        [sys.executable, "-m", "smoothflight.cli.main", "serve", *args, "--quiet"],
+        env=env, stderr=subprocess.PIPE, text=True,
+    )
+    try:
+        yield process
+    finally:
+        if process.poll() is None:
+            process.send_signal(signal.SIGTERM)
+        try:
+            process.wait(timeout_s)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+            raise
 
 
 def heartbeat(conn: Any, timeout_s: float = 60.0) -> Any:
