@@ -19,22 +19,28 @@ The vehicle's own plans (takeoff, return) are in sim/live_plans.py. The design i
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from enum import IntEnum, StrEnum
+from enum import StrEnum
 
 import numpy as np
 
 from smoothflight.control.autopilot import AutopilotConfig
 from smoothflight.control.manual import STICK_LIMIT, Sticks
-from smoothflight.envelope import max_velocity_jump_mps
+from smoothflight.envelope import MAX_SPEED_MPS
 from smoothflight.errors import SmoothflightError
-from smoothflight.fsm import Event, FsmState, Mode
-from smoothflight.fsm.curve import speed
+from smoothflight.fsm import Mode
 from smoothflight.fsm.heading import initial_heading
-from smoothflight.fsm.state import make_machine
 from smoothflight.mission import Mission, Settings
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
+from smoothflight.sim.live_events import (
+    FlightMode,
+    LandedState,
+    LiveEvent,
+    Refused,
+    reached_waypoint,
+    transition_text,
+)
+from smoothflight.sim.live_fsm import hover_here, logged, on_plan, redirected, speeds_swapped
 from smoothflight.sim.live_plans import return_plan, speed_plan, takeoff_plan
 from smoothflight.sim.live_reference import Reference, brake_step, outputs, posctl_step
 from smoothflight.sim.loop import EndReason, Flight, SimSettings, Simulation
@@ -49,49 +55,14 @@ STICK_TIMEOUT_S = 1.0
 MANUAL_AUTHORITY = 0.1
 """δ change at full stick in MANUAL, each axis, around the sticks applied at the takeover (the
 X-Cell's trim δ_lon is ≈ 0; a tenth of the travel tilts it by several degrees)."""
+LANDED_S = 2.0
+"""Skids on the ground this long under a pilot or a hold is a landing: the vehicle disarms (PX4's
+COM_DISARM_LAND). The FSM's own landings end in End and disarm at once."""
+ON_SKIDS_M, ON_SKIDS_MPS = 0.05, 0.3
+"""The landing detector's skid height and speed (ground contact holds them far lower)."""
 MAX_TAKEOFF_ALT_M = 100.0
 """Highest takeoff or return altitude a command may ask for (m)."""
 _GROUND_MODES = frozenset({Mode.OFF, Mode.GROUND, Mode.RUNUP})
-
-
-class FlightMode(StrEnum):
-    """What a ground station shows (PX4's names); the link maps it to PX4's custom_mode."""
-
-    READY = "AUTO.READY"
-    TAKEOFF = "AUTO.TAKEOFF"
-    MISSION = "AUTO.MISSION"
-    LOITER = "AUTO.LOITER"
-    LAND = "AUTO.LAND"
-    RTL = "AUTO.RTL"
-    MANUAL = "MANUAL"
-    POSCTL = "POSCTL"
-
-
-class LandedState(IntEnum):
-    """MAV_LANDED_STATE."""
-
-    UNDEFINED = 0
-    ON_GROUND = 1
-    IN_AIR = 2
-    TAKEOFF = 3
-    LANDING = 4
-
-
-class Refused(SmoothflightError):
-    """A command known but not allowed now; ``str(error)`` is the one-line reason."""
-
-
-@dataclass(frozen=True)
-class LiveEvent:
-    """Something a ground station is told: an FSM transition, a waypoint reached, a landing."""
-
-    t_s: float
-    """Boot time (simulated) of the event."""
-    kind: str
-    """"transition" | "reached" | "completed" | "landed" | "disarmed" | "lost" | "notice"."""
-    text: str
-    waypoint: int = -1
-    """For "reached": the mission waypoint's index (0 = the ground start)."""
 
 
 class _Task(StrEnum):
@@ -100,6 +71,8 @@ class _Task(StrEnum):
     MISSION = "mission"
     TAKEOFF = "takeoff"
     RTL = "rtl"
+    NONE = "none"
+    """The vehicle's own plan is done (a takeoff that reached its height)."""
 
 
 class LiveVehicle:
@@ -131,18 +104,19 @@ class LiveVehicle:
         self._mission: Mission | None = None
         self._plan: Plan | None = None
         self._current = 0
+        self._resume_at: int | None = None
+        """A waypoint set while holding: the next mission start flies there."""
         self._hold: Reference | None = None
         self._pilot_mode: FlightMode | None = None
         self._stick_values = (0.0, 0.0, 0.5, 0.0)
         self._stick_tick = 0
         self._trim: Sticks | None = None
         self._landing = ""
+        self._skid_ticks = 0
         self.lost = ""
         self.takeoff_alt_m = takeoff_alt_m
         self.return_alt_m = 10.0
-        """RTL climbs to this height (m) first when it is lower (PX4's RTL_RETURN_ALT)."""
         self.cruise_speed_mps = 5.0
-        """The return leg's speed (m/s)."""
         if mission is not None:
             self.set_mission(mission)
 
@@ -186,6 +160,26 @@ class LiveVehicle:
     @takeoff_alt_m.setter
     def takeoff_alt_m(self, alt_m: float) -> None:
         self._takeoff_alt_m = _altitude(alt_m, "takeoff altitude")
+
+    @property
+    def return_alt_m(self) -> float:
+        """RTL climbs to this height (m) first when it is lower (PX4's RTL_RETURN_ALT)."""
+        return self._return_alt_m
+
+    @return_alt_m.setter
+    def return_alt_m(self, alt_m: float) -> None:
+        self._return_alt_m = _altitude(alt_m, "return altitude")
+
+    @property
+    def cruise_speed_mps(self) -> float:
+        """The return leg's speed (m/s), within the envelope's ``MAX_SPEED_MPS``."""
+        return self._cruise_speed_mps
+
+    @cruise_speed_mps.setter
+    def cruise_speed_mps(self, v_mps: float) -> None:
+        if not (isinstance(v_mps, int | float) and math.isfinite(v_mps) and 0.0 < v_mps <= MAX_SPEED_MPS):
+            raise Refused(f"cruise speed: must be a speed in (0, {MAX_SPEED_MPS:g}] m/s, got {v_mps!r}")
+        self._cruise_speed_mps = float(v_mps)
 
     @property
     def fsm_mode(self) -> Mode:
@@ -259,7 +253,7 @@ class LiveVehicle:
         if fsm.mode is Mode.END:
             return fsm.machine.n
         if fsm.mode is Mode.HOVER and not fsm.rejoin:
-            return fsm.i + 1 if fsm.ticks * self.ts >= fsm.machine.hover_times[fsm.i] else fsm.i
+            return fsm.i  # hovering at it
         return min(fsm.i + 1, fsm.machine.n)
 
     @property
@@ -274,7 +268,7 @@ class LiveVehicle:
             return LandedState.TAKEOFF
         if mode in (Mode.WP_LAND, Mode.DESCENT):
             return LandedState.LANDING
-        return LandedState.IN_AIR
+        return LandedState.ON_GROUND if self._on_skids() else LandedState.IN_AIR
 
     @property
     def flight_mode(self) -> FlightMode:
@@ -349,12 +343,19 @@ class LiveVehicle:
         if sim.safe_landing and sim.safe_landing != self._landing and self._hold is not None:
             self._release()  # the health monitor's safe landing overrides a hold
         fsm = sim.fsm
-        if not sim.ended and self._hold is None and self._pilot_mode is None:
-            topped = self._task is _Task.TAKEOFF and fsm.mode is Mode.HOVER
-            if topped or (fsm.mode is Mode.END and not self._on_ground()):
-                self._start_hold()
+        # A takeoff's plan ends in a hover at its top: held there until another command. End in the
+        # air (a mission whose last waypoint has speed) holds its stopped reference by itself.
+        if self._task is _Task.TAKEOFF and fsm.mode is Mode.HOVER and self._hold is None:
+            self._start_hold()
+            self._task = _Task.NONE
         if sim.ended:
             self._end_flight(sim)
+            return
+        commanded = self._hold is not None or self._pilot_mode is not None
+        self._skid_ticks = self._skid_ticks + 1 if commanded and self._on_skids() else 0
+        if self._skid_ticks * self.ts >= LANDED_S - 1e-9:
+            self._emit("landed", "landed")
+            self._disarm_landed(sim, "disarmed after landing")
 
     def _drain_fsm(self, sim: Simulation) -> None:
         fsm = sim.fsm
@@ -362,13 +363,10 @@ class LiveVehicle:
         self._seen = len(fsm.events)
         t0 = self._arm_tick * self.ts
         for event in new:
-            text = f"{event.source.label} → {event.target.label}"
-            if event.target is Mode.HOVER:
-                text += f" at {-fsm.z:.1f} m"
-            self._emit("transition", text, t0 + event.t_s)
+            self._emit("transition", transition_text(event, -fsm.z), t0 + event.t_s)
             if self._task is not _Task.MISSION or fsm.machine.plan is not self._plan or sim.safe_landing:
                 continue
-            waypoint = _reached(event, fsm.machine.plan.mission)
+            waypoint = reached_waypoint(event, fsm.machine.plan.mission)
             if waypoint >= 0:
                 self._emit("reached", f"reached WP {waypoint}", t0 + event.t_s, waypoint)
             if event.target is Mode.END and (waypoint >= 0 or event.source is Mode.HOVER):
@@ -380,11 +378,7 @@ class LiveVehicle:
         self._sim = None
         self._reset_commands()
         if flight.end is EndReason.END:
-            x = sim.x
-            fuel = float(x[st.FUEL])
-            self._rest = st.ground_state(self._p, float(x[st.X]), float(x[st.Y]), psi_rad=float(x[st.PSI]))
-            self._rest[st.FUEL] = fuel
-            self._flown = True
+            self._rest_at(sim.x)
             self._emit("landed", "landed")
             self._emit("disarmed", "disarmed after landing")
         else:
@@ -401,17 +395,17 @@ class LiveVehicle:
         if self._flying(_Task.MISSION):
             raise Refused("a mission is being flown: hold (AUTO.LOITER) before uploading another")
         plan = flyable_plan(mission, self._options)
-        self._mission, self._plan, self._current = mission, plan, 0
+        self._mission, self._plan, self._current, self._resume_at = mission, plan, 0, None
         if self._sim is None and not self._flown:
             first = mission.waypoints[0]
             self._rest = st.ground_state(self._p, first.x, first.y, psi_rad=initial_heading(plan))
         elif self._on_launch_pad() and self._task is _Task.MISSION:
-            self._replace_machine(plan)
+            self._on_plan(plan)
 
     def clear_mission(self) -> None:
         if self._flying(_Task.MISSION):
             raise Refused("a mission is being flown: hold or land before clearing it")
-        self._mission = self._plan = None
+        self._mission = self._plan = self._resume_at = None
         self._current = 0
 
     def set_current(self, waypoint: int) -> None:
@@ -431,6 +425,8 @@ class LiveVehicle:
         self._current = waypoint
         if self._flying(_Task.MISSION):
             self._redirect(sim, self._need_plan(), waypoint - 1, f"towards WP {waypoint}")
+        else:
+            self._resume_at = waypoint
 
     def arm(self) -> None:
         """Arm: the flight starts (Off → Ground → Runup) and waits at rotor speed for a start."""
@@ -444,7 +440,7 @@ class LiveVehicle:
         if self._plan is not None:
             plan, task = self._plan, _Task.MISSION
         else:
-            plan = takeoff_plan(x, y, self.takeoff_alt_m, self._mission_settings(), self._options)
+            plan = self._takeoff_plan(x, y, self.takeoff_alt_m)
             task = _Task.TAKEOFF
         sim = Simulation(plan, self._settings, self._autopilot, self._params)
         sim.launch, sim.open_ended = False, True
@@ -462,18 +458,13 @@ class LiveVehicle:
         on_ground = self._on_ground()
         if not on_ground and not force:
             raise Refused("in the air: disarming needs force")
-        flight = sim.finish()
-        self._flights.append(flight)
-        self._sim = None
-        self._reset_commands()
-        x = sim.x
         if on_ground:
-            self._rest = st.ground_state(self._p, float(x[st.X]), float(x[st.Y]), psi_rad=float(x[st.PSI]))
-            self._rest[st.FUEL] = x[st.FUEL]
-            self._flown = True
-            self._emit("disarmed", "disarmed")
+            self._disarm_landed(sim, "disarmed")
         else:
-            self._rest = x.copy()
+            self._flights.append(sim.finish())
+            self._sim = None
+            self._reset_commands()
+            self._rest = sim.x.copy()
             self.lost = "disarmed in the air (forced)"
             self._emit("disarmed", "disarmed in the air (forced)")
             self._emit("lost", "flight lost: disarmed in the air")
@@ -487,7 +478,7 @@ class LiveVehicle:
         sim = self._need_sim()
         if self._on_launch_pad():
             if sim.fsm.machine.plan is not plan:
-                self._replace_machine(plan)
+                self._on_plan(plan)
             self._task, sim.launch = _Task.MISSION, True
             return
         if self._on_ground():
@@ -495,10 +486,13 @@ class LiveVehicle:
         if self._flying(_Task.MISSION) and not self._landing:
             return
         fsm = sim.fsm
-        if self._task is _Task.MISSION and fsm.machine.plan is plan and fsm.mode is not Mode.END:
-            i = fsm.i if fsm.mode is Mode.PILOT_ASSIST else min(fsm.i, plan.n - 1)
+        if self._resume_at is not None:
+            i = self._resume_at - 1
+        elif self._task is _Task.MISSION and fsm.machine.plan is plan and fsm.mode is not Mode.END:
+            i = fsm.i  # the leg interrupted (Pilot_assist keeps Γ's i), or the waypoint held
         else:
-            i = max(self._current, 2) - 1  # in the air the takeoff is not flown again
+            i = 1  # in the air the takeoff is not flown again: towards waypoint 2
+        self._resume_at = None
         self._task = _Task.MISSION
         self._redirect(sim, plan, min(i, plan.n - 1), "mission")
 
@@ -511,7 +505,7 @@ class LiveVehicle:
             self.arm()
         sim = self._need_sim()
         x, y = sim.fsm.x, sim.fsm.y
-        self._replace_machine(takeoff_plan(x, y, alt, self._mission_settings(), self._options))
+        self._on_plan(self._takeoff_plan(x, y, alt))
         self._task, sim.launch = _Task.TAKEOFF, True
 
     def land(self) -> None:
@@ -522,7 +516,9 @@ class LiveVehicle:
         self._release()
         fsm = sim.fsm
         if fsm.mode is not Mode.HOVER or fsm.aborted or fsm.rejoin:
-            self._replace(sim, fsm._replace(mode=Mode.HOVER, ticks=1, rejoin=False, aborted=False), "land")
+            sim.replace_fsm(logged(fsm, hover_here(fsm), "land"))
+        if self._task is _Task.RTL:
+            self._task = _Task.NONE
         self._landing = "land commanded"
         sim.command_landing(self._landing)
 
@@ -530,10 +526,13 @@ class LiveVehicle:
         """Up to ``return_alt_m`` if lower, to above home at ``cruise_speed_mps``, land there."""
         sim = self._in_air("return to launch")
         reference = sim.external or sim.reference
-        plan = return_plan(
-            (reference.x, reference.y, reference.z), self.return_alt_m, self.cruise_speed_mps,
-            self._mission_settings(), self._options,
-        )
+        try:
+            plan = return_plan(
+                (reference.x, reference.y, reference.z), self.return_alt_m, self.cruise_speed_mps,
+                self._mission_settings(), self._options,
+            )
+        except SmoothflightError as error:
+            raise Refused(f"return to launch: {error}") from None
         self._task = _Task.RTL
         self._redirect(sim, plan, 0, "return to launch")
 
@@ -556,9 +555,9 @@ class LiveVehicle:
         except SmoothflightError as error:
             raise Refused(f"speed {v_mps:g} m/s: {error}") from None
         if flying and sim is not None:
-            self._swap_speeds(sim, plan, v_mps)
+            sim.replace_fsm(speeds_swapped(sim.fsm, plan, self._settings.fsm, v_mps))
         elif self._on_launch_pad() and self._task is _Task.MISSION:
-            self._replace_machine(plan)
+            self._on_plan(plan)
         self._plan = plan
 
     def pilot(self, mode: FlightMode) -> None:
@@ -589,6 +588,27 @@ class LiveVehicle:
 
     # ------------------------------------------------------------------ helpers
 
+    def _rest_at(self, x: np.ndarray) -> None:
+        """The vehicle rests where ``x`` stands, with its heading and fuel."""
+        self._rest = st.ground_state(self._p, float(x[st.X]), float(x[st.Y]), psi_rad=float(x[st.PSI]))
+        self._rest[st.FUEL] = x[st.FUEL]
+        self._flown = True
+
+    def _disarm_landed(self, sim: Simulation, text: str) -> None:
+        flight = sim.finish()
+        self._flights.append(flight)
+        if flight.hard_touchdown:
+            self._notice(flight.hard_touchdown)
+        self._sim = None
+        self._reset_commands()
+        self._rest_at(sim.x)
+        self._emit("disarmed", text)
+
+    def _on_skids(self) -> bool:
+        """The skids within ``ON_SKIDS_M`` of the ground, slower than ``ON_SKIDS_MPS``."""
+        speed = math.hypot(*self.velocity_ned_mps)
+        return -self.position_ned_m[2] < ON_SKIDS_M and speed < ON_SKIDS_MPS
+
     def _emit(self, kind: str, text: str, t_s: float | None = None, waypoint: int = -1) -> None:
         self._events.append(LiveEvent(self.time_s if t_s is None else t_s, kind, text, waypoint))
 
@@ -597,6 +617,7 @@ class LiveVehicle:
 
     def _reset_commands(self) -> None:
         self._hold, self._pilot_mode, self._trim, self._landing = None, None, None, ""
+        self._skid_ticks = 0
 
     def _need_mission(self) -> Mission:
         if self._mission is None:
@@ -639,7 +660,7 @@ class LiveVehicle:
         """In the air with ``task``'s plan, not held by a command or a pilot."""
         return (
             self._sim is not None and not self._on_ground() and self._task is task
-            and self._hold is None and self._pilot_mode is None
+            and self._hold is None and self._pilot_mode is None and self._sim.fsm.mode is not Mode.END
         )
 
     def _mission_settings(self) -> Settings:
@@ -654,6 +675,23 @@ class LiveVehicle:
                 sim.command_landing("")
         self._reset_commands()
 
+    def _takeoff_plan(self, x: float, y: float, alt_m: float) -> Plan:
+        try:
+            return takeoff_plan(x, y, alt_m, self._mission_settings(), self._options)
+        except SmoothflightError as error:
+            raise Refused(f"takeoff: {error}") from None
+
+    def _on_plan(self, plan: Plan) -> None:
+        """On the launch pad: the FSM's plan replaced before the takeoff."""
+        sim = self._need_sim()
+        sim.replace_fsm(on_plan(sim.fsm, plan, self._settings.fsm))
+
+    def _redirect(self, sim: Simulation, plan: Plan, i: int, reason: str) -> None:
+        """From the reference in force: Hover, braking, then rejoin ``plan`` towards waypoint i + 1."""
+        reference = _reference(sim)
+        self._release()
+        sim.replace_fsm(logged(sim.fsm, redirected(sim.fsm, plan, self._settings.fsm, reference, i), reason))
+
     def _start_hold(self) -> None:
         sim = self._need_sim()
         posctl = self._pilot_mode is FlightMode.POSCTL and self._hold is not None
@@ -662,73 +700,11 @@ class LiveVehicle:
         self._hold = reference
         self._notice(f"holding at {-reference.z:.1f} m")
 
-    def _replace(self, sim: Simulation, state: FsmState, reason: str) -> None:
-        """The FSM goes on from ``state`` (a δ_ext of the vehicle's), the transition logged."""
-        old = sim.fsm
-        event = Event(old.k * self.ts, old.mode, state.mode, reason)
-        sim.replace_fsm(state._replace(k=old.k, events=(*old.events, event)))
-
-    def _replace_machine(self, plan: Plan) -> None:
-        """On the launch pad: the FSM's plan replaced before the takeoff."""
-        sim = self._need_sim()
-        fsm = sim.fsm
-        machine = make_machine(plan, self._settings.fsm)
-        sim.replace_fsm(fsm._replace(machine=machine, curve=machine.curves[0]))
-
-    def _redirect(self, sim: Simulation, plan: Plan, i: int, reason: str) -> None:
-        """Hover at the reference in force, braking, then rejoin ``plan`` towards waypoint i + 1."""
-        reference = _reference(sim)
-        self._release()
-        fsm = sim.fsm
-        machine = fsm.machine if fsm.machine.plan is plan else make_machine(plan, self._settings.fsm)
-        state = fsm._replace(
-            machine=machine, mode=Mode.HOVER, i=i, l=0.0, ticks=1, u=0.0, v=0.0, x=reference.x, y=reference.y,
-            z=reference.z, vx=reference.vx, vy=reference.vy, vz=reference.vz, psi=reference.psi,
-            curve=machine.curves[i], rejoin=True, aborted=False, carry=0.0,
-        )
-        self._replace(sim, state, reason)
-
-    def _swap_speeds(self, sim: Simulation, plan: Plan, v_mps: float) -> None:
-        """In flight: the same path at the new speeds from this tick on, if the speed reference's
-        jump is one the autopilot follows."""
-        fsm = sim.fsm
-        old = fsm.machine
-        for a, b in zip(old.plan.segments, plan.segments, strict=True):
-            if (a.x, a.y, a.z) != (b.x, b.y, b.z):
-                raise Refused(f"speed {v_mps:g} m/s: the new speeds change the path's shape")
-        machine = make_machine(plan, self._settings.fsm)
-        curve = fsm.curve
-        if fsm.mode in (Mode.TAKEOFF, Mode.WP_FOLLOW, Mode.WP_LAND) and curve is old.curves[fsm.i]:
-            curve = machine.curves[fsm.i]
-            jump = abs(speed(curve, fsm.u) - fsm.v)
-            limit = max_velocity_jump_mps()
-            if jump > limit:
-                raise Refused(
-                    f"speed {v_mps:g} m/s: a {jump:.1f} m/s jump of the speed reference, more than the"
-                    f" {limit:.1f} m/s the autopilot follows"
-                )
-        elif fsm.mode is Mode.HOVER and not fsm.rejoin:
-            curve = machine.curves[min(fsm.i, machine.n - 1)]
-        sim.replace_fsm(fsm._replace(machine=machine, curve=curve))
-
 
 def _reference(sim: Simulation) -> Reference:
     """The reference the autopilot flies now: the external one, else the FSM's Δ."""
     out = sim.external or sim.reference
     return Reference(out.x, out.y, out.z, out.vx, out.vy, out.vz, out.psi)
-
-
-def _reached(event: Event, mission: Mission) -> int:
-    """The waypoint an FSM event says was reached or passed, else −1."""
-    for prefix in ("reached ", "passed "):
-        if event.reason.startswith(prefix):
-            label = event.reason[len(prefix):].removesuffix(", the last waypoint")
-            for k in range(len(mission.waypoints)):
-                if mission.label(k) == label:
-                    return k
-    if event.target is Mode.END and event.reason.startswith("touchdown") and mission.lands:
-        return len(mission.waypoints) - 1
-    return -1
 
 
 def _clip(value: float) -> float:
