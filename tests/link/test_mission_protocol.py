@@ -38,8 +38,9 @@ class Mode(enum.Enum):
 
 @dataclass
 class Vehicle:
-    """The mission side of the live vehicle's contract: plans what it is given as ``fly`` does
-    (turn rule, envelope), refuses a new mission while flying one unless holding."""
+    """The mission side of the live vehicle's contract, fast and in any state a test puts it:
+    plans what it is given as ``fly`` does (the envelope), refuses a new mission while flying
+    one unless holding."""
 
     mission: Mission | None = None
     flight_mode: Mode = Mode.READY
@@ -52,7 +53,6 @@ class Vehicle:
     def set_mission(self, mission: Mission) -> None:
         if self.flying and self.flight_mode is not Mode.LOITER:
             raise Refused("a mission is being flown: hold first (AUTO.LOITER)")
-        check_turns(mission)
         flyable_plan(mission)
         self.mission = mission
 
@@ -571,6 +571,7 @@ def test_any_sequence_of_mission_messages_leaves_a_valid_mission_or_the_previous
         if vehicle.mission is not before and vehicle.mission is not None:
             assert mavlink2.MAV_MISSION_ACCEPTED in acks(answers)
             validate(vehicle.mission)
+            check_turns(vehicle.mission)
             flyable_plan(vehicle.mission)
 
 

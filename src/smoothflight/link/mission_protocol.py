@@ -27,7 +27,7 @@ from pymavlink.dialects.v20 import common as mavlink2
 from smoothflight.errors import MissionError, SmoothflightError
 from smoothflight.formats import mavlink as items_format
 from smoothflight.link.statustext import StatusText
-from smoothflight.mission import Home, Mission
+from smoothflight.mission import Home, Mission, check_turns
 
 __all__ = [
     "HANDLED",
@@ -497,8 +497,9 @@ def _source_items(items: tuple[StoredItem, ...]) -> tuple[items_format.MissionIt
 def _translate(
     items: tuple[StoredItem, ...], home: Home, vehicle: MissionVehicle
 ) -> items_format.ImportedMission:
-    """The uploaded list as a validated mission; a list that does not start with a takeoff takes
-    off to MIS_TAKEOFF_ALT first, as PX4 does."""
+    """The uploaded list as a validated mission with room to turn at every leg, as ``load_mission``
+    reads a ``.plan`` file to fly it; a list that does not start with a takeoff takes off to
+    MIS_TAKEOFF_ALT first, as PX4 does."""
     for seq, item in enumerate(items):
         where = f"item {seq}"
         items_format.check_frame(item.frame, SOURCE, where)
@@ -513,4 +514,6 @@ def _translate(
         vehicle.cruise_speed_mps,
         takeoff_alt_m=vehicle.takeoff_alt_m,
     )
-    return items_format.translate(source)
+    imported = items_format.translate(source)
+    check_turns(imported.mission)
+    return imported
