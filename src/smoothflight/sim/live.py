@@ -179,6 +179,21 @@ class LiveVehicle:
         self._options, self._plan = options, plan
 
     @property
+    def settings(self) -> SimSettings:
+        """The settings every flight starts with (wind, seed, FSM parameters...)."""
+        return self._settings
+
+    @settings.setter
+    def settings(self, settings: SimSettings) -> None:
+        """New settings for the next flight; refused while armed (a flight keeps its wind series
+        and its machine's parameters to the end)."""
+        if self._sim is not None:
+            raise Refused("settings: disarm first (a flight keeps the settings it started with)")
+        if settings.fsm.ts_s != self.ts:
+            raise Refused(f"settings: the sample time is {self.ts:g} s, got {settings.fsm.ts_s:g} s")
+        self._settings = settings
+
+    @property
     def takeoff_alt_m(self) -> float:
         """MIS_TAKEOFF_ALT: the takeoff command's default height (m)."""
         return self._takeoff_alt_m
