@@ -207,9 +207,12 @@ def test_legacy_upload_is_answered_in_legacy_requests(client, vehicle):
         vehicle.mission,
         [(0, 0, 0, 0, 0), (0, 0, 8, 0, 0), (7.5, 0, 8, 5.0, 0), (15, 0, 8, 0, 4.0), (15, 0, 0, 0, 0)],
     )
-    # the next upload of this client starts in its kind
+    # the next upload of this client starts in its kind; another client's in the INT kind
     (request,) = client.send(mavlink2.MAVLink_mission_count_message(*VEHICLE, 3))
     assert request.get_type() == "MISSION_REQUEST"
+    client.send(mavlink2.MAVLink_mission_ack_message(*VEHICLE, mavlink2.MAV_MISSION_OPERATION_CANCELLED))
+    (request,) = Client(client.protocol, SCRIPT).send(mavlink2.MAVLink_mission_count_message(*VEHICLE, 3))
+    assert request.get_type() == "MISSION_REQUEST_INT"
 
 
 def download(client: Client, legacy: bool = False) -> list[mavlink2.MAVLink_message]:

@@ -234,7 +234,8 @@ class MissionProtocol:
         self._text = statustext or StatusText()
         self._upload: _Upload | None = None
         self._stored: _Stored | None = None
-        self._legacy = False
+        self._legacy: dict[tuple[int, int], bool] = {}
+        """Per client: True once it used the legacy messages (MISSION_ITEM, MISSION_REQUEST)."""
         self._complete = False
         self._started = False
 
@@ -336,7 +337,8 @@ class MissionProtocol:
                 self._ack(partner, mavlink2.MAV_MISSION_NO_SPACE),
                 *self._text.messages(mavlink2.MAV_SEVERITY_ERROR, reason),
             ]
-        self._upload = _Upload(partner, count, [], self._legacy, now_s + ITEM_TIMEOUT_S)
+        legacy = self._legacy.get(partner, False)
+        self._upload = _Upload(partner, count, [], legacy, now_s + ITEM_TIMEOUT_S)
         return [self._request(self._upload)]
 
     def _item(
@@ -346,7 +348,7 @@ class MissionProtocol:
         if upload is None or upload.partner != partner:
             return []
         upload.legacy = msg.get_type() == "MISSION_ITEM"
-        self._legacy = upload.legacy
+        self._legacy[partner] = upload.legacy
         upload.deadline_s = now_s + ITEM_TIMEOUT_S
         if msg.seq != len(upload.items) or msg.mission_type != mavlink2.MAV_MISSION_TYPE_MISSION:
             return [self._request(upload)]
@@ -430,7 +432,7 @@ class MissionProtocol:
     def _download(self, seq: int, partner: tuple[int, int], legacy: bool) -> list[mavlink2.MAVLink_message]:
         if self._upload is not None and self._upload.partner == partner:
             return []
-        self._legacy = legacy
+        self._legacy[partner] = legacy
         items = self._download_items()
         if not 0 <= seq < len(items):
             return [self._ack(partner, mavlink2.MAV_MISSION_INVALID_SEQUENCE)]
