@@ -42,8 +42,16 @@ def test_a_line_of_whole_chunks_ends_with_an_empty_one():
     assert [len(m.text) for m in msgs] == [CHUNK_BYTES, CHUNK_BYTES, 0]
 
 
+def test_unprintable_characters_become_spaces():
+    (msg,) = StatusText().messages(mavlink2.MAV_SEVERITY_INFO, "a\x00b\n\tc  d")
+    assert received(msg).text == b"a b c d"
+
+
+_printable = st.characters(categories=("L", "M", "N", "P", "S", "Zs"))
+
+
 @settings(max_examples=100, deadline=None)
-@given(st.text(min_size=1, max_size=300))
+@given(st.text(_printable, min_size=1, max_size=300))
 def test_chunks_never_split_a_character(text):
     line = " ".join(text.split())
     msgs = [received(m) for m in StatusText().messages(mavlink2.MAV_SEVERITY_INFO, text)]

@@ -3,7 +3,8 @@
 MAVLink 2 carries at most 50 bytes per STATUSTEXT; a longer line goes out in chunks that share
 a non-zero ``id`` and count up ``chunk_seq``, the last one shorter than 50 bytes (or followed by
 an empty chunk), as the message definition says; QGroundControl joins them. Text is UTF-8 and a
-chunk never splits a character.
+chunk never splits a character; line breaks, NULs and other unprintable characters become spaces
+(a NUL would end the text), runs of spaces one.
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ class StatusText:
 
     def messages(self, severity: int, text: str) -> list[mavlink2.MAVLink_statustext_message]:
         """The STATUSTEXT message(s) carrying ``text`` (a MAV_SEVERITY)."""
-        line = " ".join(text.split())
+        line = " ".join("".join(c if c.isprintable() else " " for c in text).split())
         data = line.encode("utf-8")
         if len(data) <= CHUNK_BYTES:
             return [mavlink2.MAVLink_statustext_message(severity, data)]
