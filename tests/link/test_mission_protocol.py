@@ -38,8 +38,9 @@ class Mode(enum.Enum):
 
 @dataclass
 class Vehicle:
-    """The mission side of the live vehicle's contract: plans what it is given as ``fly`` does
-    (turn rule, envelope), refuses a new mission while flying one unless holding."""
+    """The mission side of the live vehicle's contract, fast and in any state a test puts it:
+    plans what it is given as ``fly`` does (the envelope), refuses a new mission while flying
+    one unless holding."""
 
     mission: Mission | None = None
     flight_mode: Mode = Mode.READY
@@ -52,7 +53,6 @@ class Vehicle:
     def set_mission(self, mission: Mission) -> None:
         if self.flying and self.flight_mode is not Mode.LOITER:
             raise Refused("a mission is being flown: hold first (AUTO.LOITER)")
-        check_turns(mission)
         flyable_plan(mission)
         self.mission = mission
 
@@ -207,9 +207,12 @@ def test_legacy_upload_is_answered_in_legacy_requests(client, vehicle):
         vehicle.mission,
         [(0, 0, 0, 0, 0), (0, 0, 8, 0, 0), (7.5, 0, 8, 5.0, 0), (15, 0, 8, 0, 4.0), (15, 0, 0, 0, 0)],
     )
-    # the next upload of this client starts in its kind
+    # the next upload of this client starts in its kind; another client's in the INT kind
     (request,) = client.send(mavlink2.MAVLink_mission_count_message(*VEHICLE, 3))
     assert request.get_type() == "MISSION_REQUEST"
+    client.send(mavlink2.MAVLink_mission_ack_message(*VEHICLE, mavlink2.MAV_MISSION_OPERATION_CANCELLED))
+    (request,) = Client(client.protocol, SCRIPT).send(mavlink2.MAVLink_mission_count_message(*VEHICLE, 3))
+    assert request.get_type() == "MISSION_REQUEST_INT"
 
 
 def download(client: Client, legacy: bool = False) -> list[mavlink2.MAVLink_message]:
@@ -571,6 +574,7 @@ def test_any_sequence_of_mission_messages_leaves_a_valid_mission_or_the_previous
         if vehicle.mission is not before and vehicle.mission is not None:
             assert mavlink2.MAV_MISSION_ACCEPTED in acks(answers)
             validate(vehicle.mission)
+            check_turns(vehicle.mission)
             flyable_plan(vehicle.mission)
 
 

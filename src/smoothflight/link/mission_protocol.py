@@ -27,7 +27,7 @@ from pymavlink.dialects.v20 import common as mavlink2
 from smoothflight.errors import MissionError, SmoothflightError
 from smoothflight.formats import mavlink as items_format
 from smoothflight.link.statustext import StatusText
-from smoothflight.mission import Home, Mission
+from smoothflight.mission import Home, Mission, check_turns
 
 __all__ = [
     "HANDLED",
@@ -240,7 +240,8 @@ class MissionProtocol:
         self._text = statustext or StatusText()
         self._upload: _Upload | None = None
         self._stored: _Stored | None = None
-        self._legacy = False
+        self._legacy: dict[tuple[int, int], bool] = {}
+        """Per client: True once it used the legacy messages (MISSION_ITEM, MISSION_REQUEST)."""
         self._complete = False
         self._started = False
 
@@ -342,7 +343,8 @@ class MissionProtocol:
                 self._ack(partner, mavlink2.MAV_MISSION_NO_SPACE),
                 *self._text.messages(mavlink2.MAV_SEVERITY_ERROR, reason),
             ]
-        self._upload = _Upload(partner, count, [], self._legacy, now_s + ITEM_TIMEOUT_S)
+        legacy = self._legacy.get(partner, False)
+        self._upload = _Upload(partner, count, [], legacy, now_s + ITEM_TIMEOUT_S)
         return [self._request(self._upload)]
 
     def _item(
@@ -352,7 +354,7 @@ class MissionProtocol:
         if upload is None or upload.partner != partner:
             return []
         upload.legacy = msg.get_type() == "MISSION_ITEM"
-        self._legacy = upload.legacy
+        self._legacy[partner] = upload.legacy
         upload.deadline_s = now_s + ITEM_TIMEOUT_S
         if msg.seq != len(upload.items) or msg.mission_type != mavlink2.MAV_MISSION_TYPE_MISSION:
             return [self._request(upload)]
@@ -436,7 +438,7 @@ class MissionProtocol:
     def _download(self, seq: int, partner: tuple[int, int], legacy: bool) -> list[mavlink2.MAVLink_message]:
         if self._upload is not None and self._upload.partner == partner:
             return []
-        self._legacy = legacy
+        self._legacy[partner] = legacy
         items = self._download_items()
         if not 0 <= seq < len(items):
             return [self._ack(partner, mavlink2.MAV_MISSION_INVALID_SEQUENCE)]
@@ -503,8 +505,9 @@ def _source_items(items: tuple[StoredItem, ...]) -> tuple[items_format.MissionIt
 def _translate(
     items: tuple[StoredItem, ...], home: Home, vehicle: MissionVehicle
 ) -> items_format.ImportedMission:
-    """The uploaded list as a validated mission; a list that does not start with a takeoff takes
-    off to MIS_TAKEOFF_ALT first, as PX4 does."""
+    """The uploaded list as a validated mission with room to turn at every leg, as ``load_mission``
+    reads a ``.plan`` file to fly it; a list that does not start with a takeoff takes off to
+    MIS_TAKEOFF_ALT first, as PX4 does."""
     for seq, item in enumerate(items):
         where = f"item {seq}"
         items_format.check_frame(item.frame, SOURCE, where)
@@ -519,4 +522,6 @@ def _translate(
         vehicle.cruise_speed_mps,
         takeoff_alt_m=vehicle.takeoff_alt_m,
     )
-    return items_format.translate(source)
+    imported = items_format.translate(source)
+    check_turns(imported.mission)
+    return imported
