@@ -18,6 +18,7 @@ from tests.link.station import free_udp_port, mavutil, serve_process
 pytest.importorskip("mavsdk")
 from mavsdk.asyncio.plugins.action import ActionAsync  # noqa: E402
 from mavsdk.asyncio.plugins.telemetry import TelemetryAsync  # noqa: E402
+from mavsdk.plugins.telemetry import FlightMode  # noqa: E402
 
 TIMEOUT_S = 120.0
 
@@ -32,7 +33,8 @@ def script(name: str):
 
 
 async def takeoff_and_land(url: str, fly_mavsdk) -> list[float]:
-    """Arm, take off to the default height, land; the heights seen (m above home) until 2 m."""
+    """Arm, take off to the default height and wait for the hold there (PX4: HOLD after TAKEOFF),
+    land; the heights seen (m above home) until then."""
     config = fly_mavsdk.Configuration.create_with_component_type(fly_mavsdk.ComponentType.GROUND_STATION)
     heights: list[float] = []
     async with fly_mavsdk.Mavsdk(config) as sdk:
@@ -44,9 +46,9 @@ async def takeoff_and_land(url: str, fly_mavsdk) -> list[float]:
         landing = asyncio.gather(fly_mavsdk.back_on_ground(telemetry), fly_mavsdk.disarmed(telemetry))
         await action.arm()
         await action.takeoff()
-        async for position in telemetry.subscribe_position():
-            heights.append(position.relative_altitude_m)
-            if position.relative_altitude_m > 2.0:
+        async for mode in telemetry.subscribe_flight_mode():
+            heights.append((await telemetry.position()).relative_altitude_m)
+            if mode == FlightMode.HOLD:
                 break
         await action.land()
         await landing
@@ -69,9 +71,12 @@ def test_mavsdk_flies_a_mission_then_takes_off_and_lands(tmp_path):
     assert max(heights) > 2.0
     assert "stopped (terminated)" in report
     first, second = read_log(log), read_log(tmp_path / "flight-2.csv")
-    # The mission went 15 m north and 10 m east of home; the takeoff flight stayed above home.
+    # The mission went 15 m north, then 10 m east, and landed there; the takeoff flight climbed
+    # from that spot and came down on it.
     assert abs(first["x"].max() - 15.0) < 1.0 and abs(first["y"].max() - 10.0) < 1.0
-    assert abs(second["x"]).max() < 1.0 and abs(second["y"]).max() < 1.0
+    for name, end in (("x", 15.0), ("y", 10.0)):
+        assert abs(second[name] - end).max() < 1.0
+    assert -second["z"].min() > 2.0
     replay = mavutil.mavlink_connection(str(tlog))
     commands = set()
     while (msg := replay.recv_msg()) is not None:
