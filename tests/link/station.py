@@ -109,15 +109,18 @@ def heartbeat(conn: Any, timeout_s: float = 60.0) -> Any:
     return msg
 
 
-def command(conn: Any, cmd: int, *params: float, timeout_s: float = 10.0, sign: bool = True) -> Any:
-    """COMMAND_LONG ``cmd`` to the vehicle's component 1; its COMMAND_ACK (None on a timeout)."""
+def command(conn: Any, cmd: int, *params: float, timeout_s: float = 10.0, retry_s: float = 1.0) -> Any:
+    """COMMAND_LONG ``cmd`` to the vehicle's component 1, sent again every ``retry_s`` without an
+    answer (as ground stations do); its COMMAND_ACK, or None after ``timeout_s``."""
     values = [*params, *[0.0] * (7 - len(params))]
-    conn.mav.command_long_send(conn.target_system, 1, cmd, 0, *values)
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
-        ack = conn.recv_match(type="COMMAND_ACK", blocking=True, timeout=0.5)
-        if ack is not None and ack.command == cmd:
-            return ack
+        conn.mav.command_long_send(conn.target_system, 1, cmd, 0, *values)
+        retry = min(deadline, time.monotonic() + retry_s)
+        while time.monotonic() < retry:
+            ack = conn.recv_match(type="COMMAND_ACK", blocking=True, timeout=0.2)
+            if ack is not None and ack.command == cmd:
+                return ack
     return None
 
 

@@ -160,6 +160,7 @@ def log_paths(path: str, flights: int) -> list[Path]:
 
 def run(args: argparse.Namespace) -> int:
     from smoothflight.cli.mission_args import load_for_flight
+    from smoothflight.control.gains import load_config
     from smoothflight.link.links import DEFAULT_LINKS, is_loopback, open_link, parse_link
     from smoothflight.link.server import VehicleServer
     from smoothflight.link.signing import load_signing_key
@@ -203,8 +204,9 @@ def run(args: argparse.Namespace) -> int:
                     file=sys.stderr,
                 )
             links.append(open_link(url, system_id, key))
+        autopilot = vehicle_model.autopilot or load_config()
         server = VehicleServer(
-            vehicle, links, home, system_id, speedup,
+            vehicle, links, home, system_id, speedup, autopilot.table.speed_schedules,
             notices=sys.stderr, status=None if args.quiet else sys.stderr, tlog=args.tlog is not None,
         )
         return _serve(server, args, max_time)

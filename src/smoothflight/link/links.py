@@ -132,8 +132,9 @@ class Link:
 
     def dropped_signatures(self) -> int:
         """Messages dropped for a missing, wrong or replayed signature."""
+        # pymavlink counts every dropped message in reject_count (a bad signature in badsig_count too).
         signing = self.mav.signing
-        return 0 if signing.secret_key is None else signing.badsig_count + signing.reject_count
+        return 0 if signing.secret_key is None else signing.reject_count
 
     def close(self) -> None:
         self.connection.close()

@@ -26,7 +26,7 @@ import math
 import select
 import struct
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any, TextIO
 
@@ -36,6 +36,8 @@ from smoothflight.link.commands import CommandHandler, command_from
 from smoothflight.link.links import Link
 from smoothflight.link.mission_protocol import HANDLED as MISSION_MESSAGES
 from smoothflight.link.mission_protocol import MissionProtocol
+from smoothflight.link.parameters import HANDLED as PARAMETER_MESSAGES
+from smoothflight.link.parameters import Parameters
 from smoothflight.link.statustext import StatusText
 from smoothflight.link.streams import DEFAULT_RATES_HZ, GPS_RAW_INT_HZ, Streams, Telemetry
 from smoothflight.mission import Home
@@ -78,6 +80,7 @@ class VehicleServer:
         home: Home,
         system_id: int = 1,
         speedup: float | None = 1.0,
+        schedules: Mapping[str, tuple[tuple[float, str], ...]] | None = None,
         notices: TextIO | None = None,
         status: TextIO | None = None,
         tlog: bool = False,
@@ -91,6 +94,7 @@ class VehicleServer:
         self.counts = Counts()
         self.texts = StatusText()
         self.mission = MissionProtocol(vehicle, home, system_id, statustext=self.texts)
+        self.parameters = Parameters(vehicle, schedules or {}, system_id, statustext=self.texts)
         self.telemetry = Telemetry(vehicle, home, system_id, self.mission.current)
         rates = dict(DEFAULT_RATES_HZ)
         if vehicle.estimate_ned_m is not None:
@@ -113,7 +117,8 @@ class VehicleServer:
         """Send ``msg`` on ``link``, or on every link; logged once."""
         packet = b""
         for each in (link,) if link is not None else self.links:
-            packet = packet or each.send(msg)
+            sent = each.send(msg)
+            packet = packet or sent
         if packet:
             self._log(packet)
             self.counts.sent += 1
@@ -192,6 +197,9 @@ class VehicleServer:
             self._sticks(msg)
         elif kind in MISSION_MESSAGES:
             for reply in self.mission.handle(msg, self.vehicle.time_s):
+                self.send(reply, link)
+        elif kind in PARAMETER_MESSAGES:
+            for reply in self.parameters.handle(msg, self.vehicle.time_s):
                 self.send(reply, link)
 
     def _command(self, link: Link, msg: Any) -> None:

@@ -1,0 +1,164 @@
+"""The served vehicle against pymavlink clients: commands and their acks, message rates on the
+simulated clock, two clients at once, signing, garbage on the port. Each test runs ``serve`` at
+20× for a bounded simulated time."""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from smoothflight.example_missions import example
+from tests.link.station import command, heartbeat, mavutil, port_of, serve_process, serving, station
+
+M = mavutil.mavlink
+NAN = float("nan")
+HOVER = str(example("hover"))
+
+
+def wait_for(conn, kind: str, timeout_s: float = 10.0, where=lambda msg: True):
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        msg = conn.recv_match(type=kind, blocking=True, timeout=0.5)
+        if msg is not None and where(msg):
+            return msg
+    return None
+
+
+def armed(conn) -> bool:
+    """The armed flag of the next heartbeat the vehicle sends."""
+    msg = wait_for(conn, "HEARTBEAT", where=lambda m: m.get_srcSystem() == 1)
+    assert msg is not None
+    return bool(msg.base_mode & M.MAV_MODE_FLAG_SAFETY_ARMED)
+
+
+def test_commands_are_acked_as_px4_does():
+    gcs = station()
+    with serving([HOVER, "--speedup", "20", "--max-time", "200"], [gcs]) as served:
+        heartbeat(gcs)
+        version = command(gcs, M.MAV_CMD_REQUEST_MESSAGE, M.MAVLINK_MSG_ID_AUTOPILOT_VERSION)
+        assert version.result == M.MAV_RESULT_ACCEPTED
+        caps = wait_for(gcs, "AUTOPILOT_VERSION").capabilities
+        for bit in (M.MAV_PROTOCOL_CAPABILITY_MISSION_INT, M.MAV_PROTOCOL_CAPABILITY_MAVLINK2,
+                    M.MAV_PROTOCOL_CAPABILITY_COMMAND_INT, M.MAV_PROTOCOL_CAPABILITY_PARAM_FLOAT):
+            assert caps & bit
+        assert command(gcs, M.MAV_CMD_DO_SET_SERVO, 1, 1500).result == M.MAV_RESULT_UNSUPPORTED
+        # A known command with a bad parameter: DENIED, and a STATUSTEXT saying why.
+        assert command(gcs, M.MAV_CMD_COMPONENT_ARM_DISARM, 7).result == M.MAV_RESULT_DENIED
+        assert "param1" in wait_for(gcs, "STATUSTEXT").text
+        # Not in the air: a land is refused by the vehicle, with its reason.
+        assert command(gcs, M.MAV_CMD_NAV_LAND, *[NAN] * 7).result == M.MAV_RESULT_DENIED
+        assert wait_for(gcs, "STATUSTEXT").severity == M.MAV_SEVERITY_WARNING
+        # Another component or another system: no answer at all.
+        gcs.mav.command_long_send(1, 42, M.MAV_CMD_COMPONENT_ARM_DISARM, 0, 1, 0, 0, 0, 0, 0, 0)
+        gcs.mav.command_long_send(9, 1, M.MAV_CMD_COMPONENT_ARM_DISARM, 0, 1, 0, 0, 0, 0, 0, 0)
+        assert wait_for(gcs, "COMMAND_ACK", 1.0) is None
+        assert not armed(gcs)
+        # COMMAND_INT to component 0: a takeoff to 3 m above home (relative frame) is flown.
+        assert command(gcs, M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
+        gcs.mav.command_int_send(1, 0, M.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT, M.MAV_CMD_NAV_TAKEOFF, 0, 0,
+                                 NAN, 0, 0, NAN, 0, 0, 3.0)
+        assert wait_for(gcs, "COMMAND_ACK").result == M.MAV_RESULT_ACCEPTED
+        top = wait_for(gcs, "GLOBAL_POSITION_INT", 30.0, where=lambda m: m.relative_alt > 2900)
+        assert top is not None
+        # In the air, a disarm needs PX4's force magic.
+        assert command(gcs, M.MAV_CMD_COMPONENT_ARM_DISARM, 0).result == M.MAV_RESULT_DENIED
+        assert armed(gcs)
+        assert served.thread.is_alive()
+    assert served.join(60.0) == 0
+
+
+def test_message_rates_follow_the_simulated_clock_and_set_message_interval():
+    gcs = station()
+    with serving(["--speedup", "20", "--max-time", "60"], [gcs]) as served:
+        heartbeat(gcs)
+        ack = command(gcs, M.MAV_CMD_SET_MESSAGE_INTERVAL, M.MAVLINK_MSG_ID_ATTITUDE, 500_000)  # 2 Hz
+        assert ack.result == M.MAV_RESULT_ACCEPTED
+        ack = command(gcs, M.MAV_CMD_SET_MESSAGE_INTERVAL, M.MAVLINK_MSG_ID_VFR_HUD, -1)  # off
+        assert ack.result == M.MAV_RESULT_ACCEPTED
+        wait_for(gcs, "ATTITUDE")
+        stamps: dict[str, list[int]] = {"ATTITUDE": [], "GLOBAL_POSITION_INT": [], "HEARTBEAT_N": []}
+        vfr = 0
+        deadline = time.monotonic() + 30.0
+        while time.monotonic() < deadline and served.thread.is_alive():
+            msg = gcs.recv_match(blocking=True, timeout=0.5)
+            if msg is None:
+                continue
+            kind = msg.get_type()
+            if kind in stamps:
+                stamps[kind].append(msg.time_boot_ms)
+            vfr += kind == "VFR_HUD"
+    assert served.join(30.0) == 0
+    assert vfr == 0
+    for kind, hz in (("ATTITUDE", 2.0), ("GLOBAL_POSITION_INT", 5.0)):
+        times = stamps[kind]
+        rate = (len(times) - 1) / ((times[-1] - times[0]) * 1e-3)
+        assert rate == pytest.approx(hz, rel=0.05), kind
+
+
+def test_two_clients_see_the_same_vehicle_and_each_gets_its_own_acks():
+    gcs, script = station(), station(254)
+    with serving([HOVER, "--speedup", "20", "--max-time", "100"], [gcs, script]) as served:
+        for conn in (gcs, script):
+            assert heartbeat(conn).get_srcSystem() == 1
+        assert command(script, M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
+        assert armed(gcs) and armed(script)
+        assert wait_for(gcs, "COMMAND_ACK", 1.0) is None
+    assert served.join(30.0) == 0
+
+
+def test_signing_drops_unsigned_and_replayed_commands(tmp_path, capsys):
+    key = bytes(range(32))
+    key_file = tmp_path / "key.hex"
+    key_file.write_text(key.hex() + "\n")
+    gcs = station()
+    with serving([HOVER, "--speedup", "20", "--max-time", "80", "--signing-key", str(key_file)],
+                 [gcs]) as served:
+        beat = heartbeat(gcs)
+        assert beat.get_msgbuf()[2] & M.MAVLINK_IFLAG_SIGNED  # incompat_flags: a signed frame
+        assert command(gcs, M.MAV_CMD_COMPONENT_ARM_DISARM, 1, timeout_s=1.0) is None
+        assert not armed(gcs)
+        gcs.setup_signing(key, sign_outgoing=True)
+        disarm = gcs.mav.command_long_encode(1, 1, M.MAV_CMD_COMPONENT_ARM_DISARM, 0, 0, 0, 0, 0, 0, 0, 0)
+        assert command(gcs, M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
+        assert armed(gcs)
+        gcs.mav.send(disarm)
+        replay = bytes(disarm.get_msgbuf())
+        assert wait_for(gcs, "COMMAND_ACK").result == M.MAV_RESULT_ACCEPTED
+        assert command(gcs, M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
+        gcs.write(replay)  # the same signed disarm again: its timestamp is old now
+        assert wait_for(gcs, "COMMAND_ACK", 1.0) is None
+        assert armed(gcs)
+    assert served.join(30.0) == 0
+    assert "2 dropped for their signature" in capsys.readouterr().err
+
+
+@pytest.fixture
+def garbage_target():
+    """A vehicle in a process of its own, stopped by SIGTERM after the test's examples."""
+    gcs = station()
+    with serve_process(["--link", f"udpout:127.0.0.1:{port_of(gcs)}", "--speedup", "20"]) as process:
+        heartbeat(gcs)
+        yield gcs, process
+    assert process.returncode == 143
+    assert " 0 received" not in process.stderr.read()
+
+
+def frame_with_flipped_byte(data: bytes, where: int) -> bytes:
+    return data[:where] + bytes([data[where] ^ 0xFF]) + data[where + 1:] if data else data
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(noise=st.binary(max_size=300), flip=st.integers(0, 40))
+def test_garbage_on_the_port_is_ignored_and_the_vehicle_answers(garbage_target, noise, flip):
+    gcs, process = garbage_target
+    valid = gcs.mav.command_long_encode(1, 1, M.MAV_CMD_REQUEST_MESSAGE, 0, 242, 0, 0, 0, 0, 0, 0)
+    packet = bytes(valid.pack(gcs.mav))
+    for datagram in (noise, frame_with_flipped_byte(packet, min(flip, len(packet) - 1)), packet[:flip]):
+        gcs.write(datagram)
+    # A corrupted length byte may hold the next frame as its payload: the retry is answered.
+    ack = command(gcs, M.MAV_CMD_REQUEST_MESSAGE, M.MAVLINK_MSG_ID_HOME_POSITION, retry_s=0.3)
+    assert ack is not None and ack.result == M.MAV_RESULT_ACCEPTED
+    assert process.poll() is None
