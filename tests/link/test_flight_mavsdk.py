@@ -16,9 +16,9 @@ from smoothflight.sim.log import read_log
 from tests.link.station import free_udp_port, mavutil, serve_process
 
 pytest.importorskip("mavsdk")
-from mavsdk.asyncio.plugins.action import ActionAsync  # noqa: E402
-from mavsdk.asyncio.plugins.telemetry import TelemetryAsync  # noqa: E402
-from mavsdk.plugins.telemetry import FlightMode  # noqa: E402
+from mavsdk.asyncio.plugins.action import ActionAsync
+from mavsdk.asyncio.plugins.telemetry import TelemetryAsync
+from mavsdk.plugins.telemetry import FlightMode
 
 TIMEOUT_S = 120.0
 

@@ -19,13 +19,14 @@ __all__ = [
     "control",
     "estimation",
     "fsm",
+    "link",
     "plant",
     "sim",
     "trajectory",
 ]
 """The public modules (``from smoothflight.bench import *`` imports them)."""
 
-LAYERS = ("trajectory", "fsm", "plant", "control", "sim", "estimation", "campaign")
+LAYERS = ("trajectory", "fsm", "plant", "control", "sim", "estimation", "link", "campaign")
 """Modules ``smoothflight.bench.<layer>``, measured in this order when present."""
 
 ON_REQUEST = ("campaign",)

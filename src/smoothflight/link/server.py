@@ -4,8 +4,8 @@ One pass of :meth:`VehicleServer.tick`: the vehicle steps one T_s; its new event
 STATUSTEXT (and, through the mission protocol, MISSION_ITEM_REACHED and MISSION_CURRENT); a
 change of arming, flight mode or landed state sends HEARTBEAT and EXTENDED_SYS_STATE at once;
 the streams due at the new simulated time are sent on every link. The links are polled without
-blocking: at ``--speedup max`` once a tick, paced (real time or N× faster) in the wait for the
-tick's wall-clock deadline, so a command is answered within that wait. A tick that ends after
+blocking: at ``--speedup max`` once a millisecond, paced (real time or N× faster) in the wait
+for the tick's wall-clock deadline, so a command is answered within that wait. A tick that ends after
 its deadline is counted as missed and the loop carries on from where the schedule is (it does
 not skip simulated time).
 
@@ -47,6 +47,10 @@ __all__ = ["STATUS_PERIOD_S", "Counts", "VehicleServer"]
 
 STATUS_PERIOD_S = 1.0
 """Wall-clock seconds between two status lines (and two checks for silent clients)."""
+
+MAX_SPEED_POLL_S = 0.001
+"""At ``--speedup max`` the links are polled once a millisecond of wall clock (a few ticks), not
+every tick: a receive is a system call, and a client cannot tell a millisecond."""
 
 STICK_FULL_SCALE = 1000.0
 """MANUAL_CONTROL's axes: x, y, r in −1000…1000, z in 0…1000."""
@@ -105,7 +109,7 @@ class VehicleServer:
         self._tlog: list[bytes] | None = [] if tlog else None
         self._tlog_origin_us = int(time.time() * 1e6)
         self._flew = False
-        self._shown: tuple[bool, str, int] = (vehicle.armed, vehicle.flight_mode, vehicle.landed_state)
+        self._shown: tuple[bool, str, int] = (vehicle.armed, vehicle.flight_mode, vehicle.fsm_mode)
 
     # sending
     def _log(self, packet: bytes) -> None:
@@ -147,10 +151,10 @@ class VehicleServer:
         for event in vehicle.events():
             self._event(event)
         now = vehicle.time_s
-        shown = (vehicle.armed, vehicle.flight_mode, vehicle.landed_state)
+        shown = (vehicle.armed, vehicle.flight_mode, vehicle.fsm_mode)
         if shown != self._shown:
-            # A change of arming, mode or landed state goes out at once, not at the next 1 Hz
-            # message: at a speedup a client would otherwise miss short phases.
+            # A change of arming, mode or FSM state (which sets the landed state) goes out at
+            # once, not at the next 1 Hz message: at a speedup a client would miss short phases.
             self._shown = shown
             self.send(self.telemetry.heartbeat())
             self.send(self.telemetry.extended_sys_state())
@@ -274,6 +278,7 @@ class VehicleServer:
         period = 0.0 if self.speedup is None else self.vehicle.ts / self.speedup
         wall0 = time.perf_counter()
         next_second = time.monotonic() + STATUS_PERIOD_S
+        next_poll = 0.0
         while True:
             self.tick()
             if once and self.finished_flight():
@@ -289,7 +294,8 @@ class VehicleServer:
                     self.poll()
                 else:
                     self._wait_until(deadline)
-            else:
+            elif time.perf_counter() >= next_poll:
+                next_poll = time.perf_counter() + MAX_SPEED_POLL_S
                 self.poll()
             if time.monotonic() >= next_second:
                 next_second += STATUS_PERIOD_S

@@ -33,6 +33,7 @@ __all__ = [
     "DEFAULT_RATES_HZ",
     "PX4_SITL_HOME",
     "SENSOR_BITS",
+    "LocalGeodesy",
     "Streams",
     "Telemetry",
 ]
@@ -135,6 +136,48 @@ class Streams:
         return due
 
 
+class LocalGeodesy:
+    """WGS-84 latitude and longitude of local positions, for telemetry at stream rates.
+
+    ``formats.geodesy.to_geodetic`` (pymap3d) is exact and costs about half a millisecond; the
+    telemetry uses it at an anchor point and its derivatives there (central differences over
+    ``STEP_M``), and moves the anchor once the vehicle is ``REANCHOR_M`` from it. The linear step
+    is off by about d² / R (the earth's radius): under 20 µm within 10 m of the anchor.
+    """
+
+    REANCHOR_M = 10.0
+    STEP_M = 1.0
+
+    def __init__(self, home: Home) -> None:
+        self.home = home
+        self._anchor = (math.inf, math.inf)
+        self._at = (0.0, 0.0)
+        self._jacobian = (0.0, 0.0, 0.0, 0.0)
+
+    def _exact(self, x: float, y: float) -> tuple[float, float]:
+        lat, lon, _ = to_geodetic(self.home, x, y, 0.0)
+        return float(lat), float(lon)
+
+    def _reanchor(self, x: float, y: float) -> None:
+        h = self.STEP_M
+        north_plus, north_minus = self._exact(x + h, y), self._exact(x - h, y)
+        east_plus, east_minus = self._exact(x, y + h), self._exact(x, y - h)
+        self._anchor, self._at = (x, y), self._exact(x, y)
+        self._jacobian = (
+            (north_plus[0] - north_minus[0]) / (2 * h), (east_plus[0] - east_minus[0]) / (2 * h),
+            (north_plus[1] - north_minus[1]) / (2 * h), (east_plus[1] - east_minus[1]) / (2 * h),
+        )
+
+    def lat_lon_deg(self, x: float, y: float) -> tuple[float, float]:
+        """(lat, lon) in degrees of the local point (x north, y east) in metres."""
+        dx, dy = x - self._anchor[0], y - self._anchor[1]
+        if not dx * dx + dy * dy <= self.REANCHOR_M**2:
+            self._reanchor(x, y)
+            return self._at
+        lat_n, lat_e, lon_n, lon_e = self._jacobian
+        return self._at[0] + lat_n * dx + lat_e * dy, self._at[1] + lon_n * dx + lon_e * dy
+
+
 def _wrap_pi(angle: float) -> float:
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
@@ -165,8 +208,9 @@ class Telemetry:
             m.MAVLINK_MSG_ID_AUTOPILOT_VERSION: self.autopilot_version,
             m.MAVLINK_MSG_ID_GPS_RAW_INT: self.gps_raw_int,
         }
-        home_lat, home_lon, _ = to_geodetic(home, 0.0, 0.0, 0.0)
-        self._home_e7 = (round(float(home_lat) * 1e7), round(float(home_lon) * 1e7))
+        self._geodesy = LocalGeodesy(home)
+        self._gps_geodesy = LocalGeodesy(home)
+        self._home_e7 = (round(home.lat_deg * 1e7), round(home.lon_deg * 1e7))
 
     def has(self, msg_id: int) -> bool:
         return msg_id in self._builders
@@ -218,11 +262,12 @@ class Telemetry:
 
     def global_position_int(self) -> Any:
         x, y, z = self._position()
-        lat, lon, alt = to_geodetic(self.home, x, y, -z)
+        lat, lon = self._geodesy.lat_lon_deg(x, y)
+        alt = self.home.alt_amsl_m - z
         vx, vy, vz = (float(c) for c in self.vehicle.velocity_ned_mps)
         heading = math.degrees(float(self.vehicle.attitude_rad[2])) % 360.0
         return m.MAVLink_global_position_int_message(
-            self._ms(), round(float(lat) * 1e7), round(float(lon) * 1e7), round(float(alt) * 1000.0),
+            self._ms(), round(lat * 1e7), round(lon * 1e7), round(alt * 1000.0),
             round(-z * 1000.0), round(vx * 100.0), round(vy * 100.0), round(vz * 100.0),
             round(heading * 100.0) % 36000,
         )
@@ -282,11 +327,12 @@ class Telemetry:
         if estimate is None:
             return None
         x, y, z = (float(c) for c in self.vehicle.position_ned_m)
-        lat, lon, alt = to_geodetic(self.home, x, y, -z)
+        lat, lon = self._gps_geodesy.lat_lon_deg(x, y)
+        alt = self.home.alt_amsl_m - z
         vx, vy, _ = (float(c) for c in self.vehicle.velocity_ned_mps)
         course = math.degrees(math.atan2(vy, vx)) % 360.0
         return m.MAVLink_gps_raw_int_message(
-            self._us(), m.GPS_FIX_TYPE_3D_FIX, round(float(lat) * 1e7), round(float(lon) * 1e7),
-            round(float(alt) * 1000.0), UINT16_MAX, UINT16_MAX, round(100.0 * math.hypot(vx, vy)),
+            self._us(), m.GPS_FIX_TYPE_3D_FIX, round(lat * 1e7), round(lon * 1e7), round(alt * 1000.0),
+            UINT16_MAX, UINT16_MAX, round(100.0 * math.hypot(vx, vy)),
             round(100.0 * course) % 36000, 255,
         )
