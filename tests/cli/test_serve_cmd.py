@@ -1,0 +1,73 @@
+"""``smoothflight serve``: bad options refused in one line with exit 2 before any socket opens;
+the warning for a link off loopback; the shipped pymavlink script flies a mission to landing."""
+
+from __future__ import annotations
+
+import importlib.util
+import threading
+
+import pytest
+
+from smoothflight.cli.main import main
+from smoothflight.example_missions import example, examples_dir
+from tests.link.station import port_of, station
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["--link", "udp:127.0.0.1:14550"], "--link: 'udp:127.0.0.1:14550': must read udpout:HOST:PORT"),
+    (["--speedup", "0"], "--speedup: must be > 0 or max"),
+    (["--speedup", "fast"], "--speedup: must be a number"),
+    (["--home", "47.4,8.5"], "--home: must read LAT,LON,ALT"),
+    (["--home", "95,8.5,400"], "--home: LAT must be within [-90, 90]"),
+    (["--sysid", "0"], "--sysid: must be an integer >= 1"),
+    (["--sysid", "256"], "--sysid: must be within 1 to 255"),
+    (["--max-time", "-1"], "--max-time: must be finite and >= 0"),
+    (["--log", "out.txt"], "--log: out.txt: the file must end in .csv or .npz"),
+])
+def test_bad_options_are_one_line_and_exit_2(args, message, capsys):
+    assert main(["serve", *args]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+
+
+def test_a_signing_key_that_is_not_32_hex_bytes_is_refused(tmp_path, capsys):
+    key = tmp_path / "key.hex"
+    key.write_text("00ff" * 8)
+    assert main(["serve", "--signing-key", str(key)]) == 2
+    assert f"{key}: must hold 64 hex digits (a 32-byte secret key)" in capsys.readouterr().err
+
+
+def test_a_home_other_than_the_missions_own_is_refused(tmp_path, capsys):
+    mission = tmp_path / "m.yaml"
+    mission.write_text("name: m\nhome: {lat: 47.0, lon: 8.0, alt: 400}\nwaypoints:\n"
+                       "  - {x: 0, y: 0, alt: 0, v: 0}\n  - {x: 0, y: 0, alt: 5, v: 0, hover: 1}\n"
+                       "  - {x: 0, y: 0, alt: 0, v: 0}\n")
+    assert main(["serve", str(mission), "--home", "47.1,8.0,400"]) == 2
+    assert "--home: the mission has its own home" in capsys.readouterr().err
+
+
+def test_a_link_off_loopback_is_warned_about(capsys):
+    args = ["--link", "udpin:0.0.0.0:0", "--speedup", "max", "--max-time", "0.1", "--quiet"]
+    assert main(["serve", *args]) == 0
+    err = capsys.readouterr().err
+    assert "--link udpin:0.0.0.0:0 is not a loopback address: anyone who can reach it can command" in err
+
+
+def test_the_shipped_pymavlink_script_flies_a_mission_to_landing(capsys):
+    path = examples_dir() / "scripts" / "fly_pymavlink.py"
+    spec = importlib.util.spec_from_file_location("fly_pymavlink", path)
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    gcs = station()
+    port = port_of(gcs)
+    gcs.close()  # the script listens on that port itself
+    result: dict = {}
+    served = threading.Thread(target=lambda: result.update(code=main([
+        "serve", str(example("hover")), "--link", f"udpout:127.0.0.1:{port}", "--speedup", "max",
+        "--once", "--max-time", "600", "--quiet"])), daemon=True)
+    served.start()
+    assert script.main(["--url", f"udpin:127.0.0.1:{port}", "--timeout", "120"]) == 0
+    served.join(60.0)
+    assert result == {"code": 0}
+    out = capsys.readouterr().out
+    assert "arm: accepted" in out and "reached item" in out and out.rstrip().endswith("landed and disarmed")
