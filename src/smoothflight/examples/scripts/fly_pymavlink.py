@@ -46,7 +46,8 @@ def fly(url: str, timeout_s: float) -> int:
     if heartbeat is None:
         print(f"no heartbeat on {url} in {timeout_s} s", file=sys.stderr)
         return 1
-    print(f"vehicle {conn.target_system}/{conn.target_component}: {conn.flightmode}")
+    print(f"vehicle {heartbeat.get_srcSystem()}/{heartbeat.get_srcComponent()}: "
+          f"{mavutil.mode_string_v10(heartbeat)}")
     for name, cmd, params in (
         ("arm", mavutil.mavlink.MAV_CMD_COMPONENT_ARM_DISARM, (1.0,)),
         ("start the mission", mavutil.mavlink.MAV_CMD_MISSION_START, (0.0, 0.0)),
@@ -67,7 +68,9 @@ def fly(url: str, timeout_s: float) -> int:
         if kind == "GLOBAL_POSITION_INT":
             position = msg
         elif kind == "STATUSTEXT":
-            print(f"vehicle: {msg.text}")
+            # pymavlink decodes the text as ASCII; MAVLink sends UTF-8 ("Takeoff → Hover").
+            text = msg._text_raw.split(b"\0", 1)[0].decode("utf-8", "replace")
+            print(f"vehicle: {text}")
         elif kind == "MISSION_ITEM_REACHED" and position is not None:
             print(f"reached item {msg.seq} at {position.lat * 1e-7:.7f}, {position.lon * 1e-7:.7f}, "
                   f"{position.relative_alt * 1e-3:.2f} m above home")
