@@ -70,4 +70,5 @@ def test_the_shipped_pymavlink_script_flies_a_mission_to_landing(capsys):
     served.join(60.0)
     assert result == {"code": 0}
     out = capsys.readouterr().out
-    assert "Takeoff → Hover" in out and "arm: accepted" in out and "reached item" in out and out.rstrip().endswith("landed and disarmed")
+    assert "Takeoff → Hover" in out and "arm: accepted" in out and "reached item" in out
+    assert out.rstrip().endswith("landed and disarmed")
