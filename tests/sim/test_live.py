@@ -82,7 +82,8 @@ def test_a_mission_ending_in_the_air_holds_there_and_the_log_grows_past_its_time
     _run(vehicle, 120.0)
     assert vehicle.armed and vehicle.flight_mode is FlightMode.LOITER
     x, y, z = vehicle.position_ned_m
-    assert math.hypot(x - 100.0, y) < 3.0 and abs(z + 10.0) < 0.3
+    stop = 100.0 + 1.0**2 / (2.0 * BRAKE_MPS2)  # End brakes from the last waypoint's 1 m/s, north
+    assert math.hypot(x - stop, y) < 0.3 and abs(z + 10.0) < 0.3
 
 
 def test_arming_alone_waits_on_the_ground_at_rotor_speed_behind_the_launch_gate():
@@ -401,10 +402,10 @@ def test_the_boot_clock_runs_disarmed_and_event_times_are_boot_times():
 
 
 _COMMANDS = ("arm", "disarm", "start_mission", "takeoff", "land", "return_to_launch", "hold", "manual",
-             "posctl", "sticks", "set_speed", "set_current", "force")
+             "posctl", "sticks", "set_speed", "set_current", "force", "set_mission", "clear_mission")
 
 
-@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(hs.lists(hs.tuples(hs.sampled_from(_COMMANDS), hs.floats(-2.0, 2.0), hs.integers(0, 400)),
                 min_size=1, max_size=8))
 def test_random_commands_raise_only_refused_and_keep_the_state_finite(sequence):
@@ -425,6 +426,8 @@ def test_random_commands_raise_only_refused_and_keep_the_state_finite(sequence):
                 vehicle.disarm(force=True)
             elif command == "takeoff":
                 vehicle.takeoff(2.0 + abs(value))
+            elif command == "set_mission":
+                vehicle.set_mission(_short_mission())
             else:
                 getattr(vehicle, command)()
         except Refused as refused:
