@@ -4,12 +4,15 @@ simulated clock, two clients at once, signing, garbage on the port. Each test ru
 
 from __future__ import annotations
 
+import socket
+import threading
 import time
 
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from smoothflight.cli.main import main
 from smoothflight.example_missions import example
 from tests.link.station import command, heartbeat, mavutil, port_of, serve_process, serving, station
 
@@ -162,3 +165,27 @@ def test_garbage_on_the_port_is_ignored_and_the_vehicle_answers(garbage_target, 
     ack = command(gcs, M.MAV_CMD_REQUEST_MESSAGE, M.MAVLINK_MSG_ID_HOME_POSITION, retry_s=0.3)
     assert ack is not None and ack.result == M.MAV_RESULT_ACCEPTED
     assert process.poll() is None
+
+
+def test_a_tcpin_link_answers_its_client():
+    listener = socket.socket()
+    listener.bind(("127.0.0.1", 0))
+    port = listener.getsockname()[1]
+    listener.close()
+    result: dict = {}
+    served = threading.Thread(target=lambda: result.update(code=main(
+        ["serve", "--link", f"tcpin:127.0.0.1:{port}", "--speedup", "20", "--max-time", "40", "--quiet"])),
+        daemon=True)
+    served.start()
+    deadline = time.monotonic() + 30.0
+    client = None
+    while client is None and time.monotonic() < deadline:
+        try:
+            client = mavutil.mavlink_connection(f"tcp:127.0.0.1:{port}", source_system=255, retries=0)
+        except OSError:
+            time.sleep(0.2)
+    assert client is not None
+    assert heartbeat(client).get_srcComponent() == 1
+    assert command(client, M.MAV_CMD_REQUEST_MESSAGE, M.MAVLINK_MSG_ID_HOME_POSITION).result == 0
+    served.join(30.0)
+    assert result == {"code": 0}
