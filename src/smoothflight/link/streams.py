@@ -11,8 +11,8 @@ level and relative to home. With the EKF on board, GLOBAL_POSITION_INT and LOCAL
 report the estimate x̂ (what a PX4 vehicle reports: its own belief), without it the true state.
 
 Fuel: the plant burns fuel mass; BATTERY_STATUS (function PROPULSION, type UNKNOWN, no cell
-voltages) and SYS_STATUS.battery_remaining give the fuel left as a percentage of the fuel on
-board at boot, the only propulsion-energy figure ground stations show.
+voltages) and SYS_STATUS.battery_remaining give the fuel left as a percentage of a full tank, the
+propulsion-energy figure ground stations show.
 """
 
 from __future__ import annotations
@@ -191,7 +191,6 @@ class Telemetry:
         self.vehicle = vehicle
         self.home = home
         self.system_id = system_id
-        self.fuel_at_boot_kg = float(vehicle.fuel_kg)
         self._builders: dict[int, Callable[[], Any]] = {
             m.MAVLINK_MSG_ID_HEARTBEAT: self.heartbeat,
             m.MAVLINK_MSG_ID_SYS_STATUS: self.sys_status,
@@ -232,9 +231,10 @@ class Telemetry:
         return float(x), float(y), float(z)
 
     def _fuel_percent(self) -> int:
-        if self.fuel_at_boot_kg <= 0.0:
+        capacity = self.vehicle.fuel_capacity_kg
+        if capacity <= 0.0:
             return -1
-        return max(0, min(100, round(100.0 * float(self.vehicle.fuel_kg) / self.fuel_at_boot_kg)))
+        return max(0, min(100, round(100.0 * self.vehicle.fuel_kg / capacity)))
 
     # the messages
     def heartbeat(self) -> Any:
