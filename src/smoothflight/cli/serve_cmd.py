@@ -24,12 +24,11 @@ from smoothflight.cli.fly_cmd import LOG_SUFFIXES, parse_estimator, parse_seed, 
 from smoothflight.cli.smoothing_args import (
     add_render_argument,
     add_smoothing_arguments,
-    render_mode_from_args,
+    fsm_config_from_args,
 )
 from smoothflight.cli.values import bounded_float, whole_number
 from smoothflight.cli.vehicle_args import add_vehicle_arguments, vehicle_from_args
 from smoothflight.errors import UsageError
-from smoothflight.fsm import FsmConfig
 from smoothflight.mission import Home, Mission
 from smoothflight.sim.configurations import CONFIGURATIONS
 from smoothflight.sim.estimator import EstimatorKind
@@ -184,7 +183,7 @@ def run(args: argparse.Namespace) -> int:
     settings = SimSettings(
         wind_mps=parse_wind(args.wind),
         seed=parse_seed(args.seed),
-        fsm=FsmConfig(render=render_mode_from_args(args)),
+        fsm=fsm_config_from_args(args),
         estimator=parse_estimator(args),
         faults=faults_from_args(args),
     )

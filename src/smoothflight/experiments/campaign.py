@@ -29,8 +29,8 @@ from smoothflight.experiments.runner import (
 )
 from smoothflight.experiments.scenarios import RunKey, Suite, load_suite, run_keys
 from smoothflight.experiments.table import MetricTable, table_from_records, write_metrics_csv
-from smoothflight.fsm.variant import Variant
 from smoothflight.experiments.views import write_views
+from smoothflight.fsm.variant import Variant
 from smoothflight.sim.vehicle import Vehicle
 from smoothflight.trajectory.plan import DEFAULT_ENDS, EndTangents
 
