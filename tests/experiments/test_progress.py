@@ -62,3 +62,15 @@ def test_durations():
     assert format_duration(42.4) == "42 s"
     assert format_duration(185) == "3 min 05 s"
     assert format_duration(3720) == "1 h 02 min"
+
+
+def test_rate_is_runs_flown_per_wall_second_and_the_label_leads():
+    clock, stream = Clock(), io.StringIO()
+    progress = Progress(total=10, cached=4, stream=stream, clock=clock, label="montecarlo")
+    clock.now += 2.0
+    progress.advance()
+    clock.now += 2.0
+    progress.advance()
+    line = progress.line()
+    # 2 runs flown in 4 s (the 4 cached ones are not counted as flown).
+    assert line.startswith("montecarlo [") and "0.5 runs/s" in line

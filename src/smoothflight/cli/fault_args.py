@@ -22,6 +22,7 @@ from smoothflight.plant.gusts import Gust, GustShape
 from smoothflight.sim.faults import (
     CHANNELS,
     SENSED_STATES,
+    TURBULENCE_LEVELS,
     Faults,
     PowerLoss,
     Saturation,
@@ -31,8 +32,6 @@ from smoothflight.sim.faults import (
     Turbulence,
 )
 
-TURBULENCE_LEVELS = {"light": 7.7, "moderate": 15.4, "severe": 23.2}
-"""W20 (m/s) of MIL-F-8785C's low-altitude light, moderate and severe turbulence (15, 30, 45 kt)."""
 DEGREE_STATES = frozenset({"phi", "theta", "psi", "p", "q", "r"})
 
 

@@ -16,6 +16,7 @@ COMMANDS = {
     "trim": "trim the X-Cell model in hover and level flight",
     "fly": "fly a mission on the X-Cell model in closed loop",
     "campaign": "reproduce §7: scenarios × configurations × wind seeds",
+    "montecarlo": "fly one mission many times with drawn winds and parameters",
     "convert": "convert a mission between YAML, JSON, CSV, .plan and WPL",
     "bench": "measure planning, FSM, plant and closed-loop speed",
     "check": "fly every example mission under every configuration and check each flight",

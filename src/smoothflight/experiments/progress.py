@@ -1,4 +1,5 @@
-"""A progress bar on stderr with the time left, estimated from the runs flown so far."""
+"""A progress bar on stderr with the runs flown per second and the time left, estimated from the
+runs flown so far."""
 
 from __future__ import annotations
 
@@ -31,8 +32,10 @@ class Progress:
     """
 
     def __init__(
-        self, total: int, cached: int, stream: TextIO, clock: Callable[[], float] = time.monotonic
+        self, total: int, cached: int, stream: TextIO, clock: Callable[[], float] = time.monotonic,
+        label: str = "campaign",
     ) -> None:
+        self.label = label
         self.total = total
         self.cached = cached
         self.flown = 0
@@ -59,9 +62,11 @@ class Progress:
         if self.done == self.total:
             estimate = "done"
         cached = f", {self.cached} cached" if self.cached else ""
+        elapsed = self.clock() - self.start
+        rate = f"  {self.flown / elapsed:.1f} runs/s" if self.flown and elapsed > 0.0 else ""
         return (
-            f"campaign [{'#' * filled}{'.' * (BAR_WIDTH - filled)}] {self.done}/{self.total} runs"
-            f"{cached}  {format_duration(self.clock() - self.start)} elapsed  {estimate}"
+            f"{self.label} [{'#' * filled}{'.' * (BAR_WIDTH - filled)}] {self.done}/{self.total} runs"
+            f"{cached}  {format_duration(elapsed)} elapsed{rate}  {estimate}"
         )
 
     def show(self) -> None:

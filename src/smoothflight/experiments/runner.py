@@ -14,7 +14,7 @@ import os
 from collections.abc import Callable, Generator, Iterable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
-from typing import TextIO
+from typing import TextIO, TypeVar
 
 from smoothflight.errors import SmoothflightError, UsageError
 from smoothflight.experiments.cache import RunCache, code_fingerprint, run_fingerprint
@@ -27,6 +27,10 @@ from smoothflight.trajectory.build import build_plan
 from smoothflight.trajectory.plan import DEFAULT_ENDS, EndTangents
 
 RunFunction = Callable[[RunSpec], RunRecord]
+Job = TypeVar("Job")
+Result = TypeVar("Result")
+"""A backend flies any picklable job with any picklable function (a campaign's RunSpec, a Monte
+Carlo study's McJob)."""
 
 
 class CampaignError(SmoothflightError):
@@ -39,7 +43,7 @@ class LocalPool:
 
     workers: int
 
-    def run(self, run_fn: RunFunction, jobs: list[RunSpec]) -> Generator[RunRecord, None, None]:
+    def run(self, run_fn: Callable[[Job], Result], jobs: list[Job]) -> Generator[Result, None, None]:
         if self.workers == 1:
             for job in jobs:
                 yield run_fn(job)
@@ -63,7 +67,7 @@ class DaskCluster:
     address: str
     connect_timeout_s: float = 10.0
 
-    def run(self, run_fn: RunFunction, jobs: list[RunSpec]) -> Generator[RunRecord, None, None]:
+    def run(self, run_fn: Callable[[Job], Result], jobs: list[Job]) -> Generator[Result, None, None]:
         try:
             from distributed import Client, as_completed
         except ImportError:

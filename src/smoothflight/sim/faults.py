@@ -37,6 +37,9 @@ MAIN_CHANNELS = ("col", "lon", "lat", "ped")
 MAX_W20_MPS = 23.2
 """MIL-F-8785C's severe low-altitude turbulence (45 kt at 20 ft): the strongest accepted."""
 
+TURBULENCE_LEVELS = {"light": 7.7, "moderate": 15.4, "severe": MAX_W20_MPS}
+"""W20 (m/s) of MIL-F-8785C's low-altitude light, moderate and severe turbulence (15, 30, 45 kt)."""
+
 NOISE_STREAM = 100
 TURBULENCE_STREAM = 101
 """Spawn keys of the fault streams under the run's seed (the wind models use keys 0, 1, …)."""
