@@ -47,7 +47,8 @@ def _result(run: int, completed: bool, deviation: float) -> McResult:
 
 
 def test_worst_runs_are_the_failures_then_the_largest_deviation():
-    results = [_result(0, True, 0.5), _result(1, False, 0.1), _result(2, True, 2.0), _result(3, True, math.nan)]
+    results = [_result(0, True, 0.5), _result(1, False, 0.1), _result(2, True, 2.0)]
+    results.append(_result(3, True, math.nan))
     assert [r.run for r in worst_runs(results, 3)] == [1, 3, 2]
 
 
@@ -71,7 +72,8 @@ def test_runs_csv_reads_back_bit_for_bit_and_rewrites_the_same_text(rows):
     for a, b in zip(results, back, strict=True):
         assert (a.run, a.seed, a.draws, a.completed) == (b.run, b.seed, b.draws, b.completed)
         assert np.array_equal(
-            np.array([a.figures[f] for f in FIGURES]), np.array([b.figures[f] for f in FIGURES]), equal_nan=True
+            np.array([a.figures[f] for f in FIGURES]), np.array([b.figures[f] for f in FIGURES]),
+            equal_nan=True,
         )
 
 
