@@ -117,3 +117,15 @@ def test_campaign_runs_the_suite_into_its_folder(tmp_path, monkeypatch):
     ]
     rows = (tmp_path / "q" / "metrics.csv").read_text().splitlines()
     assert rows[0] == "scenario,config,seed,quantity,value" and rows[1].startswith("line-3,nn,0,")
+
+
+def test_montecarlo_flies_run_i_as_fly_flies_seed0_plus_i(tmp_path):
+    outcome = sf.montecarlo(sf.example("hover"), runs=2, out=tmp_path / "mc", seed0=5, workers=1)
+    assert [(r.run, r.seed) for r in outcome.results] == [(0, 5), (1, 6)]
+    for result in outcome.results:
+        flight = sf.fly(sf.example("hover"), config="sr", seed=result.seed)
+        assert result.completed is flight.completed
+        assert all(result.figures[f"E_{key}"] == value for key, value in flight.metrics.E.items())
+    assert (tmp_path / "mc" / "runs.csv").read_text().count("\n") == 3
+    with pytest.raises(sf.SmoothflightError, match="unknown level 'gale'"):
+        sf.montecarlo(sf.example("hover"), runs=1, out=tmp_path / "x", turbulence="gale")

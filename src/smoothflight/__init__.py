@@ -1,7 +1,7 @@
 """smoothflight: trajectory smoothing and transition management for a small autonomous helicopter.
 
 ``import smoothflight as sf``: ``sf.load_mission``, ``sf.example``, ``sf.plan``, ``sf.fly``,
-``sf.trim``, ``sf.campaign`` (``smoothflight.api``).
+``sf.trim``, ``sf.campaign``, ``sf.montecarlo`` (``smoothflight.api``).
 
 The layers are those of docs/architecture.md: mission and formats → trajectory → fsm → plant →
 control → sensors and estimation, with the simulator, experiments and the command line on top.
@@ -20,6 +20,7 @@ __all__ = [
     "fly",
     "load_mission",
     "load_vehicle",
+    "montecarlo",
     "plan",
     "trim",
 ]
@@ -28,6 +29,7 @@ _LAZY = {
     "Flight": "smoothflight.api",
     "campaign": "smoothflight.api",
     "fly": "smoothflight.api",
+    "montecarlo": "smoothflight.api",
     "plan": "smoothflight.api",
     "trim": "smoothflight.api",
     "configuration": "smoothflight.sim.configurations",

@@ -29,7 +29,7 @@ from smoothflight.sim.vehicle import Vehicle, load_vehicle
 from smoothflight.trajectory.feasibility import flyable_plan
 from smoothflight.trajectory.plan import Plan, PlanOptions, PositionMode
 
-__all__ = ["ApiError", "Flight", "campaign", "fly", "load_mission", "plan", "trim"]
+__all__ = ["ApiError", "Flight", "campaign", "fly", "load_mission", "montecarlo", "plan", "trim"]
 
 POSITIONS = ("linear", "catmull-rom", "cardinal")
 """``position`` of :func:`plan`: straight lines, Catmull-Rom (cardinal with α = ½), or a cardinal
@@ -197,3 +197,51 @@ def campaign(
         load_vehicle(params, gains),
     )
     return run_campaign(options)
+
+
+def montecarlo(
+    mission: str | Path,
+    runs: int,
+    out: str | Path = "montecarlo",
+    configs: tuple[str, ...] = ("sr",),
+    wind: float = 1.0,
+    turbulence: str | None = None,
+    vary: tuple[str, ...] = (),
+    seed0: int = 0,
+    workers: int | None = None,
+    dask: str | None = None,
+    estimator: str = "none",
+    keep_logs: int = 0,
+):
+    """Fly a Monte Carlo study of the mission file ``mission`` and write runs.csv and the summaries
+    into ``out``, as ``smoothflight montecarlo`` does; returns its ``McOutcome`` (every run's
+    figures, the worst runs and their replay commands). ``turbulence`` is light, moderate or
+    severe; ``vary`` holds ``NAME=DIST`` items (``"mass=normal(0,0.05)"``)."""
+    import sys
+
+    from smoothflight.experiments.draws import check_items, parse_vary
+    from smoothflight.experiments.montecarlo import MonteCarloOptions, run_montecarlo
+    from smoothflight.experiments.runner import DaskCluster, LocalPool, default_workers
+    from smoothflight.sim.faults import TURBULENCE_LEVELS, Faults, Turbulence
+
+    if dask is not None and workers is not None:
+        raise ApiError("workers: not used with dask (the cluster decides its workers)")
+    if workers is not None and workers < 1:
+        raise ApiError(f"workers: must be at least 1, got {workers}")
+    if estimator not in ESTIMATORS:
+        raise ApiError(f"estimator: unknown estimator {estimator!r} (choose one of {', '.join(ESTIMATORS)})")
+    if turbulence is not None and turbulence not in TURBULENCE_LEVELS:
+        levels = ", ".join(TURBULENCE_LEVELS)
+        raise ApiError(f"turbulence: unknown level {turbulence!r} (choose one of {levels})")
+    for name in configs:
+        configuration(name)
+    items = tuple(parse_vary(text) for text in vary)
+    check_items(items)
+    faults = Faults(turbulence=Turbulence(TURBULENCE_LEVELS[turbulence]) if turbulence is not None else None)
+    flags = ("--turbulence", turbulence) if turbulence is not None else ()
+    backend = DaskCluster(dask) if dask is not None else LocalPool(workers or default_workers())
+    options = MonteCarloOptions(
+        _mission(mission), str(mission), runs, Path(out), backend, tuple(configs), wind, faults, flags, items,
+        seed0, estimator, keep_logs=keep_logs,
+    )
+    return run_montecarlo(options, sys.stderr)
