@@ -19,16 +19,17 @@ __all__ = [
     "control",
     "estimation",
     "fsm",
+    "montecarlo",
     "plant",
     "sim",
     "trajectory",
 ]
 """The public modules (``from smoothflight.bench import *`` imports them)."""
 
-LAYERS = ("trajectory", "fsm", "plant", "control", "sim", "estimation", "campaign")
+LAYERS = ("trajectory", "fsm", "plant", "control", "sim", "estimation", "campaign", "montecarlo")
 """Modules ``smoothflight.bench.<layer>``, measured in this order when present."""
 
-ON_REQUEST = ("campaign",)
+ON_REQUEST = ("campaign", "montecarlo")
 """Layers measured only when named (``--only``) or for the whole page (``--markdown``): they take minutes."""
 
 

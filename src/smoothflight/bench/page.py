@@ -76,6 +76,11 @@ FIGURES = (
     Figure("campaign_paper_flights", "flights of the paper suite", "campaign"),
     Figure("campaign_paper_simulated_s", "simulated seconds of the paper suite", "campaign"),
     Figure("campaign_paper_rtf", "the paper suite's simulated s per wall s", "campaign"),
+    Figure("montecarlo_workers", "local worker processes of the Monte Carlo figures", "montecarlo"),
+    Figure("montecarlo_runs", "runs of square-30 sr under moderate turbulence", "montecarlo"),
+    Figure("montecarlo_runs_per_s", "the study's runs per wall s (start-up, runs.csv and summary included)",
+           "montecarlo", (">=", 15.0)),
+    Figure("montecarlo_rtf", "the study's simulated s per wall s, both workers", "montecarlo"),
 )
 
 COMPARISONS = (
