@@ -81,6 +81,7 @@ FIGURES = (
     Figure("montecarlo_runs_per_s", "the study's runs per wall s (start-up, runs.csv and summary included)",
            "montecarlo", (">=", 15.0)),
     Figure("montecarlo_rtf", "the study's simulated s per wall s, both workers", "montecarlo"),
+    Figure("montecarlo_cpu_s_per_run", "CPU s of the study (workers included) per run", "montecarlo"),
 )
 
 COMPARISONS = (
