@@ -74,3 +74,20 @@ def test_the_printed_replay_of_the_worst_run_reproduces_its_row(tmp_path, capsys
     figures = log_figures(read_log(log), load_mission(HOVER))
     for name in FIGURES[1:]:
         assert figures[name] == float(row[name]) or (math.isnan(figures[name]) and row[name] == "nan")
+
+
+def test_ctrl_c_keeps_the_finished_runs_exits_130_and_the_same_command_resumes(tmp_path, capsys, monkeypatch):
+    from smoothflight.experiments import montecarlo
+    from tests.experiments.test_montecarlo import StopAfter
+
+    out = tmp_path / "study"
+    command = ["montecarlo", HOVER, "--runs", "3", "--workers", "1", "--out", str(out)]
+    monkeypatch.setattr(montecarlo, "fly_job", StopAfter(1))
+    assert main(command) == 130
+    _, err = capsys.readouterr()
+    assert err.rstrip().endswith(f"the finished runs are in {out / 'runs.csv'}, the same command resumes")
+    assert len((out / "runs.csv").read_text().splitlines()) == 2
+    monkeypatch.undo()
+    assert main(command) == 0
+    printed, _ = capsys.readouterr()
+    assert printed.startswith(f"3 runs (2 flown, 1 from {out / 'runs.csv'})")

@@ -17,6 +17,7 @@ against their rows.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import json
@@ -294,10 +295,12 @@ def _settings_text(
 
 
 def run_montecarlo(
-    options: MonteCarloOptions, stream: TextIO, run_fn: Callable[[McJob], McResult] = fly_job
+    options: MonteCarloOptions, stream: TextIO, run_fn: Callable[[McJob], McResult] | None = None
 ) -> McOutcome:
-    """Fly the study of ``options`` (module docstring) and write its outputs; the progress bar goes
-    to ``stream``. Interrupted (KeyboardInterrupt), the runs finished so far are in runs.csv."""
+    """Fly the study of ``options`` (module docstring) with ``run_fn`` (default ``fly_job``) and
+    write its outputs; the progress bar goes to ``stream``. Interrupted (KeyboardInterrupt), the
+    runs finished so far are in runs.csv."""
+    run_fn = run_fn if run_fn is not None else fly_job
     start = time.monotonic()
     study = prepare(options)
     out = output_folder(options.out_dir)
@@ -314,12 +317,13 @@ def run_montecarlo(
     written = time.monotonic()
     try:
         if jobs:
-            for result in options.backend.run(run_fn, jobs):
-                results[(result.run, result.config)] = result
-                progress.advance()
-                if time.monotonic() - written >= WRITE_INTERVAL_S:
-                    write_runs_csv(runs_path, results.values(), names, options.configs)
-                    written = time.monotonic()
+            with contextlib.closing(options.backend.run(run_fn, jobs)) as finished:
+                for result in finished:
+                    results[(result.run, result.config)] = result
+                    progress.advance()
+                    if time.monotonic() - written >= WRITE_INTERVAL_S:
+                        write_runs_csv(runs_path, results.values(), names, options.configs)
+                        written = time.monotonic()
     finally:
         write_runs_csv(runs_path, results.values(), names, options.configs)
     ordered = sorted(results.values(), key=lambda r: (r.run, options.configs.index(r.config)))
