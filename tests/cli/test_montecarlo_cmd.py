@@ -66,6 +66,7 @@ def test_the_printed_replay_of_the_worst_run_reproduces_its_row(tmp_path, capsys
     assert main([*words[1:], "--json", "--log", str(log)]) in (0, 1)
     summary = json.loads(capsys.readouterr()[0])
     assert summary["completed"] == (row["completed"] == "1") and summary["end_reason"] == row["end_reason"]
+    assert summary["outcome"] == row["outcome"]
     for key in ERROR_KEYS:
         assert summary["E"][key] == float(row[f"E_{key}"])
     for key in EFFORT_KEYS:

@@ -43,7 +43,8 @@ def test_percentiles_leave_out_nan_and_count_it():
 def _result(run: int, completed: bool, deviation: float) -> McResult:
     figures = dict.fromkeys(FIGURES, 0.0)
     figures["max_deviation_m"] = deviation
-    return McResult(run, "sr", run, (), completed, "end" if completed else "distance", figures)
+    return McResult(run, "sr", run, (), completed, "completed" if completed else "lost",
+                    "end" if completed else "distance", figures)
 
 
 def test_worst_runs_are_the_failures_then_the_largest_deviation():
@@ -65,12 +66,13 @@ def test_runs_csv_reads_back_bit_for_bit_and_rewrites_the_same_text(rows):
     for run, (values, d, completed) in enumerate(rows):
         figures = dict(zip(FIGURES, values, strict=True))
         figures["wp_misses"] = float(run)
-        results.append(McResult(run, "sr", 7 + run, (d,), completed, "end", figures))
+        results.append(McResult(run, "sr", 7 + run, (d,), completed, "safe landing", "end", figures))
     text = runs_csv_text(reversed(results), ["mass"], ["sr"])
     back = read_runs_text(text)
     assert runs_csv_text(back, ["mass"], ["sr"]) == text
     for a, b in zip(results, back, strict=True):
-        assert (a.run, a.seed, a.draws, a.completed) == (b.run, b.seed, b.draws, b.completed)
+        for name in ("run", "seed", "draws", "completed", "outcome", "end_reason"):
+            assert getattr(a, name) == getattr(b, name)
         assert np.array_equal(
             np.array([a.figures[f] for f in FIGURES]), np.array([b.figures[f] for f in FIGURES]),
             equal_nan=True,

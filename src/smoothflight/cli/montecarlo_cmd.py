@@ -167,7 +167,7 @@ def run(args: argparse.Namespace) -> int:
         result = outcome.worst[0]
         replay = outcome.replay[(result.run, result.config)]
         print(
-            f"worst: run {result.run} ({result.config}, seed {result.seed}): {result.end_reason}, "
+            f"worst: run {result.run} ({result.config}, seed {result.seed}): {result.outcome}, "
             f"max deviation {result.figures['max_deviation_m']:.3f} m; replay:\n  {replay}"
         )
     out = Path(args.out)

@@ -266,7 +266,7 @@ def keep_logs(options: MonteCarloOptions, study: Study, worst: list[McResult], o
         flight = replay_flight(make_job(options, study, result.run, result.config))
         figures = {"flight_time_s": flight.duration_s, **log_figures(flight.log, options.mission)}
         differ = [name for name in FIGURES if not _same(figures[name], result.figures[name])]
-        if differ or flight.end.value != result.end_reason:
+        if differ or flight.end.value != result.end_reason or flight.completed != result.completed:
             raise MonteCarloError(
                 f"run {result.run} ({result.config}): flown again, it gives other figures "
                 f"({', '.join(differ) or 'end reason'})"

@@ -28,6 +28,7 @@ from smoothflight.control.autopilot import AutopilotConfig
 from smoothflight.errors import SmoothflightError
 from smoothflight.mission import Mission
 from smoothflight.plant.params import XCellParams
+from smoothflight.sim.describe import outcome
 from smoothflight.sim.log import FlightLog
 from smoothflight.sim.loop import Flight, SimSettings, fly
 from smoothflight.sim.metrics import (
@@ -119,6 +120,9 @@ class McResult:
     seed: int
     draws: tuple[float, ...]
     completed: bool
+    outcome: str
+    """How the run ended, as ``fly`` names it (``sim.describe.outcome``): completed, safe landing,
+    hard touchdown, pilot abort, stopped, lost."""
     end_reason: str
     figures: dict[str, float]
 
@@ -135,4 +139,7 @@ def fly_job(job: McJob) -> McResult:
     except SmoothflightError as error:
         raise SmoothflightError(f"run {job.run} ({job.config}, seed {job.seed}): {error}") from None
     figures = {"flight_time_s": flight.duration_s, **log_figures(flight.log, job.plan.mission)}
-    return McResult(job.run, job.config, job.seed, job.draws, flight.completed, flight.end.value, figures)
+    kind = outcome(flight.log.meta).kind
+    return McResult(
+        job.run, job.config, job.seed, job.draws, flight.completed, kind, flight.end.value, figures
+    )

@@ -2,7 +2,8 @@
 order the configurations were given, so the file never depends on which worker finished first.
 
 Columns: ``run``, ``config``, ``seed``, one column per ``--vary`` item (the draw d, named as the
-item), ``completed`` (1 or 0), ``end_reason`` (``sim.loop.EndReason``), then
+item), ``completed`` (1 or 0), ``outcome`` (as ``fly`` names it: completed, safe landing, hard
+touchdown, …), ``end_reason`` (``sim.loop.EndReason``), then
 ``outcomes.FIGURES``. Numbers are written with Python's shortest round-trip repr, so reading a
 row back gives the same floats bit for bit (a study that resumes rewrites the same bytes).
 """
@@ -29,7 +30,7 @@ class RunsFileError(SmoothflightError):
 
 
 def header(vary_names: Sequence[str]) -> list[str]:
-    return ["run", "config", "seed", *vary_names, "completed", "end_reason", *FIGURES]
+    return ["run", "config", "seed", *vary_names, "completed", "outcome", "end_reason", *FIGURES]
 
 
 def _cell(name: str, value: float) -> str:
@@ -45,7 +46,7 @@ def runs_csv_text(results: Iterable[McResult], vary_names: Sequence[str], config
     for result in sorted(results, key=lambda r: (r.run, order[r.config])):
         writer.writerow([
             result.run, result.config, result.seed, *(repr(d) for d in result.draws),
-            int(result.completed), result.end_reason,
+            int(result.completed), result.outcome, result.end_reason,
             *(_cell(name, result.figures[name]) for name in FIGURES),
         ])
     return buffer.getvalue()
@@ -74,7 +75,8 @@ def read_runs(path: Path, vary_names: Sequence[str]) -> list[McResult]:
             results.append(McResult(
                 run=int(values["run"]), config=values["config"], seed=int(values["seed"]),
                 draws=tuple(float(values[name]) for name in expected[3:3 + n_vary]),
-                completed=values["completed"] == "1", end_reason=values["end_reason"],
+                completed=values["completed"] == "1", outcome=values["outcome"],
+                end_reason=values["end_reason"],
                 figures={name: float(values[name]) for name in FIGURES},
             ))
         except (ValueError, KeyError):

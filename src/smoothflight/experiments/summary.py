@@ -162,16 +162,18 @@ def summary_blocks(results: Sequence[McResult], configs: Sequence[str], text: St
         low, high = completion_interval(k, n)
         ends: dict[str, int] = {}
         for r in group:
-            ends[r.end_reason] = ends.get(r.end_reason, 0) + 1
+            ends[r.outcome] = ends.get(r.outcome, 0) + 1
         rate = f"{100.0 * k / n:.2f} %" if n else "n/a"
         interval = f"[{100.0 * low:.2f} %, {100.0 * high:.2f} %]" if n else "n/a"
         reasons = ", ".join(f"{reason} {count}" for reason, count in sorted(ends.items()))
         rows.append((config, str(n), str(k), rate, interval, reasons))
     blocks += [
         Heading(2, "Completion"),
-        Paragraph(f"A run completes when the FSM reaches End along the plan with a soft touchdown. "
-                  f"Interval: Clopper–Pearson, {100 * CONFIDENCE:.0f} % confidence."),
-        Table(("config", "runs", "completed", "rate", f"{100 * CONFIDENCE:.0f} % interval", "end reasons"),
+        Paragraph(f"A run completes when the FSM reaches End along the plan with a soft touchdown; the "
+                  f"outcomes are those fly prints (a safe landing: the onboard monitor landed the vehicle "
+                  f"before the mission's end). Interval: Clopper–Pearson, {100 * CONFIDENCE:.0f} % "
+                  "confidence."),
+        Table(("config", "runs", "completed", "rate", f"{100 * CONFIDENCE:.0f} % interval", "outcomes"),
               tuple(rows)),
         Heading(2, "Figures over the runs"),
         Paragraph("Percentiles over the runs that have the figure (NaN: no touchdown or no flight "
@@ -195,10 +197,10 @@ def summary_blocks(results: Sequence[McResult], configs: Sequence[str], text: St
                   "Each command flies the run again with the same seed and drawn parameters."),
     ]
     worst = worst_runs(results, text.worst)
-    head = ("run", "config", "seed", *text.vary_names, "end reason", "max deviation (m)",
+    head = ("run", "config", "seed", *text.vary_names, "outcome", "max deviation (m)",
             "position error (m)", "replay")
     blocks.append(Table(head, tuple(
-        (str(r.run), r.config, str(r.seed), *(f"{d:.4g}" for d in r.draws), r.end_reason,
+        (str(r.run), r.config, str(r.seed), *(f"{d:.4g}" for d in r.draws), r.outcome,
          _shown(r.figures["max_deviation_m"], 1.0), _shown(r.figures["position_error_m"], 1.0),
          text.replay[(r.run, r.config)])
         for r in worst
