@@ -66,7 +66,7 @@ PLOTTED = (
     "position_error_m", "max_deviation_m", "wp_gap_max_m", "max_roll_rad", "touchdown_sink_mps",
     "std_col",
 )
-"""The figures drawn as CDFs and histograms."""
+"""The figures drawn as CDFs and histograms (the histograms' counts on a log scale)."""
 
 
 def completion_interval(completed: int, runs: int, level: float = CONFIDENCE) -> tuple[float, float]:
@@ -130,7 +130,9 @@ def distribution_figure(groups: dict[str, list[McResult]], cumulative: bool) -> 
             else:
                 axes.hist(values, bins=edges, color=colour, alpha=0.6, label=f"{config} ({values.size} runs)")
         axes.set_xlabel(f"{label} ({unit})" if unit else label, fontsize=8)
-        axes.set_ylabel("fraction of runs ≤ x" if cumulative else "runs", fontsize=8)
+        axes.set_ylabel("fraction of runs ≤ x" if cumulative else "runs (log scale)", fontsize=8)
+        if not cumulative:
+            axes.set_yscale("log")  # the tails, a few runs in a thousand, stay visible beside the bulk
         axes.grid(True, linewidth=0.3)
         axes.tick_params(labelsize=7)
         if axes.has_data():
