@@ -24,15 +24,17 @@ SRC = Path(__file__).resolve().parents[2] / "src"
 
 
 class InterruptedAt(Simulation):
-    """A simulation that sends its own process SIGINT after tick ``k``, as Ctrl-C would."""
+    """A simulation that sends its own process SIGINT after the first tick it steps in Python at
+    or after tick ``k``, as Ctrl-C would (the ticks between are flown in compiled runs)."""
 
     def __init__(self, k, *args, **kwargs):
         super().__init__(*args, **kwargs)
-        self.at = k
+        self.at, self.sent_at = k, None
 
     def step(self):
         going = super().step()
-        if self.k == self.at:
+        if self.sent_at is None and self.k >= self.at:
+            self.sent_at = self.k
             os.kill(os.getpid(), signal.SIGINT)
         return going
 
@@ -44,7 +46,7 @@ def test_sigint_stops_between_ticks_and_the_flight_so_far_is_the_uninterrupted_o
     assert interrupted and flight.end is EndReason.INTERRUPTED and not flight.completed
     whole = fly(plan, SimSettings(seed=3))
     n = len(flight.log)
-    assert 300 <= n < 310  # the handler runs within a few bytecodes of the signal
+    assert simulation.sent_at is not None and n == simulation.sent_at < len(whole.log)
     assert flight.log.data.tobytes() == whole.log.data[:n].tobytes()
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # the handler is restored
 

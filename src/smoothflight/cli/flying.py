@@ -39,9 +39,7 @@ def fly_to_end(simulation: Simulation, realtime: bool, status: TextIO = sys.stde
     previous = signal.signal(signal.SIGINT, interrupt)
     try:
         if not realtime:
-            step = simulation.step
-            while not interrupted and step():
-                pass
+            simulation.run(lambda: interrupted)
             return simulation.finish(), interrupted
         pacer = Pacer(simulation)
         every = max(1, round(STATUS_PERIOD_S / simulation.ts))

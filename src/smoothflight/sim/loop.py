@@ -42,6 +42,7 @@ import functools
 import math
 import struct
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import StrEnum
 
@@ -736,11 +737,12 @@ class Simulation:
             return False
         return True
 
-    def run(self) -> None:
+    def run(self, stop: Callable[[], bool] | None = None) -> None:
         """Step until the run ends: the ordinary ticks in compiled runs (sim/ordinary.py), each tick
-        that needs Python by :meth:`step`."""
+        that needs Python by :meth:`step`. ``stop``, asked between two of them, ends the loop early
+        when it returns True (a compiled run flies at most until the next transition)."""
         step, ordinary = self.step, self._fly_ordinary
-        while True:
+        while stop is None or not stop():
             if self._ordinary is not None:
                 ordinary()
             if not step():
