@@ -178,6 +178,20 @@ def test_land_descends_at_the_hold_point_and_disarms_on_the_ground():
     assert len(vehicle.flights()) == 2
 
 
+def test_land_during_the_takeoff_climb_lands_where_it_is():
+    vehicle = LiveVehicle(SimSettings())
+    vehicle.takeoff(5.0)
+    assert _run(vehicle, 40.0, lambda v: -v.position_ned_m[2] > 2.0)
+    assert vehicle.fsm_mode is Mode.TAKEOFF
+    vehicle.land()
+    assert vehicle.flight_mode is FlightMode.LAND
+    assert _run(vehicle, 60.0, lambda v: not v.armed)
+    x, y, z = vehicle.position_ned_m
+    assert math.hypot(x, y) < 0.5 and z == pytest.approx(0.0, abs=0.01)
+    assert [e.kind for e in vehicle.events()][-2:] == ["landed", "disarmed"]
+    assert not vehicle.lost
+
+
 def test_return_to_launch_lands_at_home():
     vehicle = _airborne()
     _posctl_forward(vehicle, 6.0)

@@ -378,8 +378,8 @@ class LiveVehicle(VehicleView):
         fsm = sim.fsm
         if fsm.mode is not Mode.HOVER or fsm.aborted or fsm.rejoin:
             sim.replace_fsm(logged(fsm, hover_here(fsm), "land"))
-        if self._task is Task.RTL:
-            self._task = Task.NONE
+        if self._task in (Task.RTL, Task.TAKEOFF):
+            self._task = Task.NONE  # a takeoff's top would otherwise turn the landing's hover into a hold
         self._landing = "land commanded"
         sim.command_landing(self._landing)
 
