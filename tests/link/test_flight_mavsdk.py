@@ -9,6 +9,7 @@ import asyncio
 import importlib.util
 import signal
 
+import numpy as np
 import pytest
 
 from smoothflight.example_missions import examples_dir
@@ -17,6 +18,7 @@ from tests.link.station import free_udp_port, mavutil, serve_process
 
 pytest.importorskip("mavsdk")
 from mavsdk.asyncio.plugins.action import ActionAsync
+from mavsdk.asyncio.plugins.mission import MissionAsync
 from mavsdk.asyncio.plugins.telemetry import TelemetryAsync
 from mavsdk.plugins.telemetry import FlightMode
 
@@ -83,3 +85,49 @@ def test_mavsdk_flies_a_mission_then_takes_off_and_lands(tmp_path):
         if msg.get_type() == "COMMAND_LONG":
             commands.add(msg.command)
     assert {400, 22, 21} <= commands  # ARM_DISARM, NAV_TAKEOFF, NAV_LAND as MAVSDK sent them
+
+
+LOITER_S = 5.0
+
+
+async def fly_with_loiter(url: str, fly_mavsdk) -> None:
+    """The shipped script's mission with ``loiter_time_s`` at its first waypoint (MAVSDK sends it
+    as a NAV_DELAY item after that waypoint), flown to the landing."""
+    config = fly_mavsdk.Configuration.create_with_component_type(fly_mavsdk.ComponentType.GROUND_STATION)
+    async with fly_mavsdk.Mavsdk(config) as sdk:
+        await sdk.add_any_connection(url)
+        system = await sdk.first_autopilot(timeout_s=30.0)
+        assert system is not None
+        telemetry, action, mission = TelemetryAsync(system), ActionAsync(system), MissionAsync(system)
+        await fly_mavsdk.wait_healthy(telemetry)
+        home = await telemetry.home()
+        plan = fly_mavsdk.mission_plan(home.latitude_deg, home.longitude_deg)
+        plan.mission_items[0].loiter_time_s = LOITER_S
+        await mission.upload_mission(plan)
+        landing = asyncio.gather(fly_mavsdk.back_on_ground(telemetry), fly_mavsdk.disarmed(telemetry))
+        await action.arm()
+        await mission.start_mission()
+        await landing
+
+
+def test_a_mavsdk_loiter_time_hovers_that_long_at_its_waypoint(tmp_path):
+    port = free_udp_port()
+    fly_mavsdk = script("fly_mavsdk")
+    log = tmp_path / "flight.csv"
+    args = ["--link", f"udpout:127.0.0.1:{port}", "--speedup", "20", "--once", "--max-time", "600",
+            "--log", str(log)]
+    with serve_process(args, TIMEOUT_S) as process:
+        asyncio.run(asyncio.wait_for(fly_with_loiter(f"udpin://127.0.0.1:{port}", fly_mavsdk), TIMEOUT_S))
+        assert process.wait(30.0) == 0
+    flight = read_log(log)
+    # Held still within 0.3 m of the first waypoint (15 m north): the loiter time plus the
+    # waypoint's own 0.5 s hold (MAVSDK's for a waypoint that is not flown through).
+    ts = float(flight["t"][1] - flight["t"][0])
+    speed = np.hypot(np.diff(flight["x"]), np.diff(flight["y"])) / ts
+    near = np.hypot(flight["x"][1:] - 15.0, flight["y"][1:]) < 0.3
+    still = near & (speed < 0.2)
+    longest = run = 0
+    for flag in still:
+        run = run + 1 if flag else 0
+        longest = max(longest, run)
+    assert longest * ts >= LOITER_S

@@ -304,6 +304,31 @@ def test_an_unsupported_command_is_refused_and_the_mission_kept(client, vehicle,
     refused(client, vehicle, items, mavlink2.MAV_MISSION_UNSUPPORTED, "item 2", "DO_SET_SERVO (183)")
 
 
+def _with_delay(seconds: float) -> list[mavlink2.MAVLink_message]:
+    """The square with a NAV_DELAY after its first corner, as MAVSDK sends ``loiter_time_s``."""
+    items = square_items()
+    items.insert(3, item_int(3, 93, params=(seconds, -1.0, -1.0, -1.0), frame=2))
+    return [item_int(k, m.command, (m.param1, m.param2, m.param3, m.param4), m.x, m.y, m.z, m.frame)
+            for k, m in enumerate(items)]  # fmt: skip
+
+
+def test_a_nav_delay_hovers_at_the_waypoint_before_it(client, vehicle):
+    answers = upload(client, _with_delay(4.0))
+    assert acks(answers) == [mavlink2.MAV_MISSION_ACCEPTED], texts(answers)
+    # The corner becomes a 4 s hover; the legs from the takeoff's top and to the landing corner now
+    # run stop to stop, so each gets its pass-through point at the mission's 3 m/s.
+    expected = [
+        (0.0, 0.0, 0.0, 0.0, 0.0), (0.0, 0.0, 10.0, 0.0, 0.0), (10.0, 0.0, 10.0, 3.0, 0.0),
+        (20.0, 0.0, 10.0, 0.0, 4.0), (20.0, 10.0, 10.0, 3.0, 0.0), (20.0, 20.0, 10.0, 0.0, 0.0),
+        (20.0, 20.0, 0.0, 0.0, 0.0),
+    ]
+    assert_waypoints(vehicle.mission, expected, INT_RESOLUTION_M)
+
+
+def test_a_nav_delay_until_a_time_of_day_names_param_1(client, vehicle, flown):
+    refused(client, vehicle, _with_delay(-1.0), mavlink2.MAV_MISSION_INVALID_PARAM1, "item 3", "time of day")
+
+
 @pytest.mark.parametrize("frame", [10, 14])  # terrain altitude; a reserved number
 def test_a_frame_that_cannot_place_the_item_is_refused(client, vehicle, flown, frame):
     items = square_items()

@@ -129,6 +129,7 @@ WAYPOINT_COMMANDS = frozenset({MavCmd.NAV_WAYPOINT, MavCmd.NAV_SPLINE_WAYPOINT, 
 """The commands a list may start with when the vehicle takes off by itself (``takeoff_alt_m``)."""
 
 FLOWN_COMMANDS = POSITION_COMMANDS | {
+    MavCmd.NAV_DELAY,
     MavCmd.NAV_RETURN_TO_LAUNCH,
     MavCmd.DO_JUMP,
     MavCmd.DO_CHANGE_SPEED,
@@ -456,6 +457,8 @@ def translate(src: MissionSource, strict: bool = False) -> ImportedMission:
                 )
             else:
                 speed = changed
+        elif command == MavCmd.NAV_DELAY:
+            _delay(item, track, speed, src, label, index)
         elif command == MavCmd.NAV_TAKEOFF and track.current is None:
             warning = _takeoff(item, track, src, label, index)
             if warning:
@@ -513,6 +516,22 @@ def _takeoff(item: MissionItem, track: _Track, src: MissionSource, label: str, i
             f"{item.label}: NAV_TAKEOFF position is {offset:.1f} m from home; the climb is flown above home"
         )
     return ""
+
+
+def _delay(
+    item: MissionItem, track: _Track, speed: float, src: MissionSource, label: str, index: int
+) -> None:
+    """NAV_DELAY as PX4 flies it (MAVSDK's ``loiter_time_s``): the position item before it counts
+    as reached and the vehicle hovers there for param 1 seconds, so that waypoint becomes a hover."""
+    if track.current is None:
+        raise MissionError(src.source, "NAV_DELAY before any NAV_TAKEOFF: nothing to wait at", item.label)
+    delay = _finite(item.params[0])
+    if delay < 0.0:
+        raise ItemParamError(
+            src.source, f"NAV_DELAY until a time of day (param 1 = {delay:g}) is not flown", item.label, 1
+        )
+    here = track.points[-1]
+    track.add(here.x, here.y, here.alt, 0.0, delay, label, speed, (index,))
 
 
 def _fly(
