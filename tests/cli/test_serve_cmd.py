@@ -10,7 +10,7 @@ import pytest
 
 from smoothflight.cli.main import main
 from smoothflight.example_missions import example, examples_dir
-from tests.link.station import port_of, station
+from tests.link.station import free_udp_port, port_of, station
 
 
 @pytest.mark.parametrize(("args", "message"), [
@@ -72,3 +72,34 @@ def test_the_shipped_pymavlink_script_flies_a_mission_to_landing(capsys):
     out = capsys.readouterr().out
     assert "Takeoff → Hover" in out and "arm: accepted" in out and "reached item" in out
     assert out.rstrip().endswith("landed and disarmed")
+
+
+def test_a_vehicle_that_raises_mid_flight_still_leaves_its_logs(tmp_path, monkeypatch):
+    from pymavlink import mavutil
+
+    from smoothflight.sim.live import LiveVehicle
+    from smoothflight.sim.log import read_log
+
+    step = LiveVehicle.step
+
+    def failing_step(vehicle: LiveVehicle) -> None:
+        if vehicle.time_s == 0.0:
+            vehicle.start_mission()  # arm and go, as a client's mission start does
+        if vehicle.time_s >= 3.0:
+            raise RuntimeError("the vehicle broke")
+        step(vehicle)
+
+    monkeypatch.setattr(LiveVehicle, "step", failing_step)
+    port = free_udp_port()
+    log, tlog = tmp_path / "flight.csv", tmp_path / "served.tlog"
+    args = [str(example("hover")), "--link", f"udpout:127.0.0.1:{port}", "--speedup", "max",
+            "--max-time", "60", "--quiet", "--log", str(log), "--tlog", str(tlog)]
+    with pytest.raises(RuntimeError, match="the vehicle broke"):
+        main(["serve", *args])
+    flight = read_log(log)
+    assert flight["t"][-1] == pytest.approx(3.0, abs=0.03)  # every tick flown until the fault
+    replay = mavutil.mavlink_connection(str(tlog))
+    heartbeats = 0
+    while (msg := replay.recv_msg()) is not None:
+        heartbeats += msg.get_type() == "HEARTBEAT"
+    assert heartbeats >= 3

@@ -231,6 +231,9 @@ def _serve(server: VehicleServer, args: argparse.Namespace, max_time: float) -> 
             once=args.once, max_time_s=max_time,
             stop=lambda: STOPPED_BY_SIGNAL[signalled[0]][0] if signalled else "",
         )
+    except BaseException:
+        _write_outputs(server, args)  # what was flown up to the failure, then the failure itself
+        raise
     finally:
         for signum, handler in previous.items():
             signal.signal(signum, handler)
