@@ -57,15 +57,22 @@ def _short_mission():
     return make_mission("short", waypoints, source="short")
 
 
+@pytest.mark.parametrize("chunk", [1, 7])
 @pytest.mark.parametrize("name", ["hover", "line-1"])
-def test_arm_and_start_at_boot_fly_the_fly_log_bit_for_bit(name):
+def test_arm_and_start_at_boot_fly_the_fly_log_bit_for_bit(name, chunk):
+    """Tick by tick, and in chunks of up to 7 ticks (the compiled run of ordinary ticks)."""
     mission = load_mission(EXAMPLES / f"{name}.yaml")
     reference = fly(flyable_plan(mission), SimSettings())
     vehicle = LiveVehicle(SimSettings(), mission)
     vehicle.arm()
     vehicle.start_mission()
     rows = len(reference.log.data)
-    _run(vehicle, rows * vehicle.ts)
+    flown = calls = 0
+    while flown < rows and vehicle.armed:
+        flown += vehicle.advance(min(chunk, rows - flown))
+        calls += 1
+    assert flown == rows or not vehicle.armed
+    assert calls == flown if chunk == 1 else calls < flown / 3  # most ticks flown in chunks
     log = vehicle.flights()[-1].log
     assert np.array_equal(log.data[:rows], reference.log.data)
     if reference.log["contact"][-1] == 1:  # hover.yaml lands: the vehicle disarms with the log's end

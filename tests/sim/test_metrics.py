@@ -9,7 +9,13 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as hs
 
-from smoothflight.sim.metrics import flight_metrics, flight_samples, ned_velocity, tracking_errors
+from smoothflight.sim.metrics import (
+    flight_metrics,
+    flight_samples,
+    ned_velocity,
+    ned_velocity_at,
+    tracking_errors,
+)
 from tests.sim.synthetic import synthetic_log
 
 
@@ -93,3 +99,13 @@ def test_a_constant_position_offset_is_its_own_mean_error(dx, dy, dz):
     row = {"m0": 5, "x": 3.0 + dx, "x_fsm": 3.0, "y": dy, "z": -10.2 + dz, "z_fsm": -10.0}
     E = flight_metrics(synthetic_log([row] * 7)).E
     assert (E["x"], E["y"], E["z"]) == pytest.approx((abs(dx), abs(dy), abs(dz)), abs=1e-9)
+
+
+@given(
+    hs.lists(hs.floats(-20.0, 20.0), min_size=3, max_size=3),
+    hs.lists(hs.floats(-3.2, 3.2), min_size=3, max_size=3),
+)
+def test_ned_velocity_of_one_state_is_the_array_rotation(body, angles):
+    one = ned_velocity_at(*body, *angles)
+    arrays = ned_velocity(*(np.array([c]) for c in (*body, *angles)))
+    assert one == pytest.approx([float(a[0]) for a in arrays], abs=1e-12)

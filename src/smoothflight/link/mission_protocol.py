@@ -272,6 +272,11 @@ class MissionProtocol:
             return [mavlink2.MAVLink_mission_count_message(*partner, len(self._download_items()))]
         return self._download(msg.seq, partner, legacy=kind == "MISSION_REQUEST")
 
+    @property
+    def deadline_s(self) -> float:
+        """The simulated time :meth:`poll` next has something to do at (inf with no upload)."""
+        return math.inf if self._upload is None else self._upload.deadline_s
+
     def poll(self, now_s: float) -> list[mavlink2.MAVLink_message]:
         """Requests repeated after ``ITEM_TIMEOUT_S`` without the item; after ``ITEM_RETRIES`` of
         them the upload is cancelled (MAV_MISSION_OPERATION_CANCELLED) and the mission kept."""

@@ -142,11 +142,15 @@ class VehicleServer:
         for msg in self.mission.on_event(event):
             self.send(msg)
 
-    def tick(self) -> None:
-        """One T_s of the vehicle, its events and its streams."""
+    def tick(self, ticks: int = 1) -> None:
+        """One T_s of the vehicle (up to ``ticks`` of them when nothing happens in between:
+        ``LiveVehicle.advance``), its events and its streams."""
         vehicle = self.vehicle
-        vehicle.step()
-        self.counts.ticks += 1
+        if ticks > 1:
+            self.counts.ticks += vehicle.advance(ticks)
+        else:
+            vehicle.step()
+            self.counts.ticks += 1
         self._flew = self._flew or vehicle.armed
         for event in vehicle.events():
             self._event(event)
@@ -164,6 +168,23 @@ class VehicleServer:
                 self.send(msg)
         for msg in self.mission.poll(now):
             self.send(msg)
+
+    def _quiet_ticks(self, max_time_s: float) -> int:
+        """The ticks to fly before the next one at which a stream, the mission protocol or the
+        time limit is due, that one included (at least 1, at most a second's worth): flown at
+        once, they change nothing a client sees, since the streams are sent at the same ticks."""
+        ts = self.vehicle.ts
+        due = min(self.streams.next_due_s, self.mission.deadline_s, max_time_s)
+        tick = round(self.vehicle.time_s / ts)
+        most = round(1.0 / ts)
+        if due - tick * ts >= most * ts:
+            return most
+        ticks = max(1, math.ceil((due - tick * ts) / ts))
+        while ticks > 1 and (tick + ticks - 1) * ts >= due:
+            ticks -= 1
+        while ticks < most and (tick + ticks) * ts < due:
+            ticks += 1
+        return ticks
 
     def finished_flight(self) -> bool:
         """The vehicle has flown, landed and disarmed, or the flight was lost."""
@@ -280,7 +301,7 @@ class VehicleServer:
         next_second = time.monotonic() + STATUS_PERIOD_S
         next_poll = 0.0
         while True:
-            self.tick()
+            self.tick(1 if period > 0.0 else self._quiet_ticks(max_time_s))
             if once and self.finished_flight():
                 return "lost" if self.vehicle.lost else "landed"
             if self.vehicle.time_s >= max_time_s:

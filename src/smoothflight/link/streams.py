@@ -121,6 +121,11 @@ class Streams:
                 self._next[msg_id] = now_s
         self._earliest = min(self._next.values(), default=math.inf)
 
+    @property
+    def next_due_s(self) -> float:
+        """The simulated time the next stream is due at (inf with every stream off)."""
+        return self._earliest
+
     def due(self, now_s: float) -> list[int]:
         """The ids due at ``now_s``, each scheduled one interval on (or from now, if it fell behind)."""
         if now_s < self._earliest:

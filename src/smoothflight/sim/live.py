@@ -179,6 +179,21 @@ class LiveVehicle(VehicleView):
         sim.step()
         self._after_tick(sim)
 
+    def advance(self, ticks: int) -> int:
+        """Up to ``ticks`` T_s at once, at least one: with no hold or pilot acting inside a tick,
+        the ordinary ticks (no FSM transition, nothing for Python to do) in one compiled run
+        (``Simulation.fly_ordinary``, the same arithmetic as :meth:`step`), else one :meth:`step`.
+        The ticks flown."""
+        sim = self._sim
+        if ticks > 1 and sim is not None and self._hold is None and self._pilot_mode is None:
+            # Stop short of the table's end, where step() grows it.
+            flown = sim.fly_ordinary(min(sim.k + ticks, sim.rows - 2))
+            if flown:
+                self._tick += flown
+                return flown
+        self.step()
+        return 1
+
     def _before_tick(self, sim: Simulation) -> None:
         pilot = self._pilot_mode
         if pilot is not None and (self._tick - self._stick_tick) * self.ts > STICK_TIMEOUT_S + 1e-9:

@@ -21,7 +21,7 @@ from smoothflight.plant import state as st
 from smoothflight.sim.live_events import FlightMode, LandedState
 from smoothflight.sim.live_reference import Reference
 from smoothflight.sim.loop import SimSettings, Simulation
-from smoothflight.sim.metrics import ned_velocity
+from smoothflight.sim.metrics import ned_velocity_at
 from smoothflight.trajectory.plan import Plan
 
 __all__ = ["GROUND_MODES", "ON_SKIDS_M", "ON_SKIDS_MPS", "Task", "VehicleView"]
@@ -99,8 +99,7 @@ class VehicleView:
     @property
     def velocity_ned_mps(self) -> tuple[float, float, float]:
         x = self._state
-        n, e, d = ned_velocity(*(np.array([x[j]]) for j in (st.U, st.V, st.W, st.PHI, st.THETA, st.PSI)))
-        return (float(n[0]), float(e[0]), float(d[0]))
+        return ned_velocity_at(*(float(x[j]) for j in (st.U, st.V, st.W, st.PHI, st.THETA, st.PSI)))
 
     @property
     def attitude_rad(self) -> tuple[float, float, float]:

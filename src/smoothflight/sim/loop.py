@@ -739,32 +739,36 @@ class Simulation:
     def run(self) -> None:
         """Step until the run ends: the ordinary ticks in compiled runs (sim/ordinary.py), each tick
         that needs Python by :meth:`step`."""
-        step, ordinary = self.step, self._fly_ordinary
+        step, ordinary = self.step, self.fly_ordinary
         while True:
             if self._ordinary is not None:
                 ordinary()
             if not step():
                 return
 
-    def _fly_ordinary(self) -> None:
-        """The ticks from k up to the next one that needs Python, in one compiled call; the
-        simulation's state then as :meth:`step` would have left it."""
+    def fly_ordinary(self, until_k: int | None = None) -> int:
+        """The ticks from k up to the next one that needs Python (or up to ``until_k``), in one
+        compiled call; the simulation's state then as :meth:`step` would have left it. The ticks
+        flown: none when there is no compiled run or a caller's hook acts in the next tick."""
         run, ap, health_state = self._ordinary, self._ap, self._health_state
-        assert run is not None  # run() calls this only with an ordinary run
+        if run is None or self._end is not None:
+            return 0
         if self._safe_landing or self._reset or health_state.stuck is not None or ap.psi_fsm is None:
-            return
-        if not self.launch or self.external is not None or self.sticks is not None or self.open_ended:
-            return  # a caller's hooks act in :meth:`step`
+            return 0
+        if not self.launch or self.external is not None or self.sticks is not None:
+            return 0  # a caller's hooks act in :meth:`step` (End in the air, ``open_ended``, is not ordinary)
         if self.k >= run.stop_k:
             self._ordinary = None  # a fault's start or the time limit is reached: Python to the end
-            return
+            return 0
         held = self._config.ground
         if held is not self._held:
             _HELD.pack_into(self._reference_buffer, _HELD_OFFSET, *held)
             self._held = held
-        if run.fly(self.k, self._flags, self._contact, self._fsm, ap, health_state):
+        flown = run.fly(self.k, self._flags, self._contact, self._fsm, ap, health_state, until_k)
+        if flown:
             self.k, self._flags, self._contact, self._fsm, self._out = run.result(self._fsm, ap, health_state)
             self._sticks_man = None
+        return flown
 
     def finish(self, pacing: Pacing | None = None) -> Flight:
         """The :class:`Flight` of the ticks flown, with ``pacing``'s figures when it was paced; a run

@@ -69,6 +69,19 @@ def ned_velocity(u, v, w, phi, theta, psi) -> tuple[np.ndarray, np.ndarray, np.n
     return v_n, v_e, v_d
 
 
+def ned_velocity_at(
+    u: float, v: float, w: float, phi: float, theta: float, psi: float
+) -> tuple[float, float, float]:
+    """:func:`ned_velocity` of one state, in floats (telemetry at stream rates: no arrays)."""
+    cf, sf = math.cos(phi), math.sin(phi)
+    ct, st = math.cos(theta), math.sin(theta)
+    cp, sp = math.cos(psi), math.sin(psi)
+    v_n = ct * cp * u + (sf * st * cp - cf * sp) * v + (cf * st * cp + sf * sp) * w
+    v_e = ct * sp * u + (sf * st * sp + cf * cp) * v + (cf * st * sp - sf * cp) * w
+    v_d = -st * u + sf * ct * v + cf * ct * w
+    return v_n, v_e, v_d
+
+
 def flight_samples(log: FlightLog) -> np.ndarray:
     """Boolean mask of the ticks Eq. 7 averages over (m₀ in FLIGHT_MODES)."""
     return np.isin(log["m0"], FLIGHT_MODES)

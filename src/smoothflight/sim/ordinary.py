@@ -234,19 +234,22 @@ class OrdinaryRun:
         )
 
     def fly(
-        self, k: int, flags: int, contact: int, state: FsmState, ap: AutopilotState, health: HealthState
+        self, k: int, flags: int, contact: int, state: FsmState, ap: AutopilotState, health: HealthState,
+        until_k: int | None = None,
     ) -> int:
-        """Fly the ordinary ticks from tick ``k`` on (:func:`fly_ordinary`); the ticks flown."""
+        """Fly the ordinary ticks from tick ``k`` on (:func:`fly_ordinary`), before ``until_k`` if
+        given; the ticks flown."""
         loop, schedule, scheduler = self.loop, self.schedule, ap.schedule
-        loop[[L_K, L_FLAGS, L_CONTACT, L_PSI_LAST, L_V_D_LAST, L_ROTOR_TICKS]] = (
-            k, flags, contact, ap.psi_fsm, ap.v_d_fsm, health.rotor_ticks
-        )
+        stop_k = self.stop_k if until_k is None else min(self.stop_k, until_k)
+        # Element by element: numpy's fancy-index assignment costs microseconds a call, and a live
+        # vehicle makes a call every few ticks.
+        loop[L_K], loop[L_STOP_K], loop[L_FLAGS], loop[L_CONTACT] = k, stop_k, flags, contact
+        loop[L_PSI_LAST], loop[L_V_D_LAST], loop[L_ROTOR_TICKS] = ap.psi_fsm, ap.v_d_fsm, health.rotor_ticks
         pack_state(state, self.fsm)
         table = self.config.table
         settled = scheduler.current is scheduler.target
-        schedule[[S_TICKS, S_SETTLED, S_SPEED, S_ON_SPEED]] = (
-            scheduler.ticks, settled, scheduler.speed, scheduler.set_name in table.speed_schedules
-        )
+        schedule[S_TICKS], schedule[S_SETTLED] = scheduler.ticks, settled
+        schedule[S_SPEED], schedule[S_ON_SPEED] = scheduler.speed, scheduler.set_name in table.speed_schedules
         self.same_set[:] = [name == scheduler.set_name for name in table.mode_sets]
         if not settled:
             self.start[:], self.target[:] = scheduler.start, scheduler.target
