@@ -57,15 +57,22 @@ def _short_mission():
     return make_mission("short", waypoints, source="short")
 
 
+@pytest.mark.parametrize("chunk", [1, 7])
 @pytest.mark.parametrize("name", ["hover", "line-1"])
-def test_arm_and_start_at_boot_fly_the_fly_log_bit_for_bit(name):
+def test_arm_and_start_at_boot_fly_the_fly_log_bit_for_bit(name, chunk):
+    """Tick by tick, and in chunks of up to 7 ticks (the compiled run of ordinary ticks)."""
     mission = load_mission(EXAMPLES / f"{name}.yaml")
     reference = fly(flyable_plan(mission), SimSettings())
     vehicle = LiveVehicle(SimSettings(), mission)
     vehicle.arm()
     vehicle.start_mission()
     rows = len(reference.log.data)
-    _run(vehicle, rows * vehicle.ts)
+    flown = calls = 0
+    while flown < rows and vehicle.armed:
+        flown += vehicle.advance(min(chunk, rows - flown))
+        calls += 1
+    assert flown == rows or not vehicle.armed
+    assert calls == flown if chunk == 1 else calls < flown / 3  # most ticks flown in chunks
     log = vehicle.flights()[-1].log
     assert np.array_equal(log.data[:rows], reference.log.data)
     if reference.log["contact"][-1] == 1:  # hover.yaml lands: the vehicle disarms with the log's end
@@ -176,6 +183,20 @@ def test_land_descends_at_the_hold_point_and_disarms_on_the_ground():
     x2, y2, z2 = vehicle.position_ned_m
     assert math.dist((x2, y2), (x, y)) < 0.3 and -z2 == pytest.approx(3.0, abs=0.2)
     assert len(vehicle.flights()) == 2
+
+
+def test_land_during_the_takeoff_climb_lands_where_it_is():
+    vehicle = LiveVehicle(SimSettings())
+    vehicle.takeoff(5.0)
+    assert _run(vehicle, 40.0, lambda v: -v.position_ned_m[2] > 2.0)
+    assert vehicle.fsm_mode is Mode.TAKEOFF
+    vehicle.land()
+    assert vehicle.flight_mode is FlightMode.LAND
+    assert _run(vehicle, 60.0, lambda v: not v.armed)
+    x, y, z = vehicle.position_ned_m
+    assert math.hypot(x, y) < 0.5 and z == pytest.approx(0.0, abs=0.01)
+    assert [e.kind for e in vehicle.events()][-2:] == ["landed", "disarmed"]
+    assert not vehicle.lost
 
 
 def test_return_to_launch_lands_at_home():
