@@ -10,7 +10,16 @@ from hypothesis import given, settings
 from hypothesis import strategies as hs
 
 from smoothflight.plant.errors import PlantError
-from smoothflight.plant.wind import DrydenWind, SteadyWind, TurningWind, dryden_scales, wind_series
+from smoothflight.plant.wind import (
+    DrydenWind,
+    SteadyWind,
+    TurningWind,
+    _discretise,
+    _stationary_covariance,
+    dryden_filters,
+    dryden_scales,
+    wind_series,
+)
 
 
 @settings(max_examples=25, deadline=None)
@@ -107,6 +116,46 @@ def test_dryden_variances_and_longitudinal_correlation():
     u = gusts[:, 0]
     rho = np.corrcoef(u[:-lag], u[lag:])[0, 1]
     assert rho == pytest.approx(math.exp(-1.0), abs=0.1)
+
+
+def test_dryden_stationary_variance_of_each_axis():
+    """σ² of dryden_scales from a long series: the forming filters' output variance ∫|H|²."""
+    model = DrydenWind(w20_mps=7.7, altitude_m=3.0, airspeed_mps=30.0)
+    gusts = wind_series(model, 20000.0, 0.05, 4).ned_mps
+    _length_uv, _length_w, sigma_uv, sigma_w = dryden_scales(3.0, 7.7)
+    # The sample variance of a process of correlation time T over D seconds has a relative
+    # standard error ≈ √(2T/D): T = L_u/V ≈ 0.75 s gives 0.9 % (u; v alike, w shorter), so 4 %
+    # is over 4 standard errors.
+    variance = np.var(gusts, axis=0)
+    assert variance[0] == pytest.approx(sigma_uv**2, rel=0.04)
+    assert variance[1] == pytest.approx(sigma_uv**2, rel=0.04)
+    assert variance[2] == pytest.approx(sigma_w**2, rel=0.04)
+
+
+@pytest.mark.parametrize("seed", [0, 9])
+def test_dryden_is_the_forming_filter_recursion_step_by_step(seed):
+    """The recursion written out in plain Python floats (the same draws, axis by axis: the
+    stationary start, then the noise): y_k = H x_k, x_(k+1) = Φ x_k + C n_k, then turned to NED."""
+    model, dt, n = DrydenWind(mean_ned_mps=(1.0, -0.5, 0.2), altitude_m=15.0, heading_rad=0.4), 0.02, 1500
+    rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed).spawn(1)[0]))
+    gusts = []
+    for f, g, h in dryden_filters(model):
+        phi, chol = _discretise(f, g, dt, math.pi)
+        start = np.linalg.cholesky(_stationary_covariance(phi, chol)) @ rng.standard_normal(len(f))
+        noise = rng.standard_normal((n, len(f))).tolist()
+        p, c, row, x = phi.tolist(), chol.tolist(), h[0].tolist(), start.tolist()
+        m = range(len(x))
+        axis = []
+        for k in range(n):
+            axis.append(sum(row[i] * x[i] for i in m))
+            x = [sum(p[i][j] * x[j] for j in m) + sum(c[i][j] * noise[k][j] for j in m) for i in m]
+        gusts.append(axis)
+    cos, sin = math.cos(0.4), math.sin(0.4)
+    expected = [
+        [1.0 + cos * u - sin * v, -0.5 + sin * u + cos * v, 0.2 + w] for u, v, w in zip(*gusts, strict=True)
+    ]
+    series = wind_series(model, (n - 1) * dt, dt, seed).ned_mps
+    np.testing.assert_allclose(series, expected, rtol=0.0, atol=1e-12)
 
 
 def test_dryden_is_rotated_to_the_heading():

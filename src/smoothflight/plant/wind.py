@@ -18,6 +18,7 @@ series (numpy ``Generator(PCG64)``, one independent child stream per model of a 
   driven by white noise of intensity π (so that σ² = ∫₀^∞ |H|² dω), discretised exactly
   (matrix exponential and Van Loan covariance). Frozen reference airspeed V and altitude h
   (Taylor's hypothesis at a fixed V); u_g along ``heading_rad``, v_g to its right, w_g down.
+  The recursion x_{k+1} = Φ x_k + C n_k, y_k = H x_k runs compiled (``_forming_filter``).
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from scipy.linalg import expm
 from scipy.signal import lfilter
 
@@ -183,14 +185,43 @@ def _dryden(model: DrydenWind, n: int, dt: float, rng: np.random.Generator) -> n
         stationary = _stationary_covariance(phi, chol)
         state = np.linalg.cholesky(stationary) @ rng.standard_normal(len(f))
         noise = rng.standard_normal((n, len(f)))
-        for k in range(n):
-            gusts[k, axis] = (h @ state)[0]
-            state = phi @ state + chol @ noise[k]
+        gusts[:, axis] = _forming_filter(phi, chol, h[0], state, noise)
     c, s = math.cos(model.heading_rad), math.sin(model.heading_rad)
     out = np.empty((n, 3))
     out[:, 0] = model.mean_ned_mps[0] + c * gusts[:, 0] - s * gusts[:, 1]
     out[:, 1] = model.mean_ned_mps[1] + s * gusts[:, 0] + c * gusts[:, 1]
     out[:, 2] = model.mean_ned_mps[2] + gusts[:, 2]
+    return out
+
+
+# A compiled loop rather than scipy.signal.lfilter on the transfer functions: the second-order
+# filters are driven by two noise channels (C is a 2×2 Cholesky factor), which lfilter would need
+# as two filters summed, with the stationary start converted to its own state form; the loop keeps
+# the state-space recursion as it is discretised, with the same products in the same order.
+# No fastmath: no contraction into fused multiply-adds, so the loop rounds as plain Python floats.
+@njit(cache=True)
+def _forming_filter(
+    phi: np.ndarray, chol: np.ndarray, h: np.ndarray, state0: np.ndarray, noise: np.ndarray
+) -> np.ndarray:
+    """y_k = H x_k, x_{k+1} = Φ x_k + C n_k from x_0 = ``state0``, for the rows n_k of ``noise``."""
+    n, m = noise.shape
+    state = state0.copy()
+    nxt = np.empty(m)
+    out = np.empty(n)
+    for k in range(n):
+        y = 0.0
+        for i in range(m):
+            y += h[i] * state[i]
+        out[k] = y
+        for i in range(m):
+            acc = 0.0
+            for j in range(m):
+                acc += phi[i, j] * state[j]
+            drive = 0.0
+            for j in range(m):
+                drive += chol[i, j] * noise[k, j]
+            nxt[i] = acc + drive
+        state[:] = nxt
     return out
 
 
