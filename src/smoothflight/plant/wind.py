@@ -23,6 +23,7 @@ series (numpy ``Generator(PCG64)``, one independent child stream per model of a 
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -169,6 +170,27 @@ def _discretise(f: np.ndarray, g: np.ndarray, dt: float, intensity: float) -> tu
     return phi, np.linalg.cholesky(cov)
 
 
+@functools.lru_cache(maxsize=8)
+def _discrete_filters(
+    w20_mps: float, altitude_m: float, airspeed_mps: float, dt: float
+) -> tuple[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], ...]:
+    """Per axis: Φ, C, the output row H and the Cholesky factor of the stationary covariance.
+
+    Kept for the next series: a Monte Carlo study draws thousands of series of one model, and
+    the three matrix exponentials cost more than a flight's whole recursion. Read-only arrays.
+    """
+    model = DrydenWind(w20_mps=w20_mps, altitude_m=altitude_m, airspeed_mps=airspeed_mps)
+    filters = []
+    for f, g, h in dryden_filters(model):
+        phi, chol = _discretise(f, g, dt, math.pi)
+        start = np.linalg.cholesky(_stationary_covariance(phi, chol))
+        arrays = (phi, chol, np.ascontiguousarray(h[0]), start)
+        for array in arrays:
+            array.flags.writeable = False
+        filters.append(arrays)
+    return tuple(filters)
+
+
 def _dryden(model: DrydenWind, n: int, dt: float, rng: np.random.Generator) -> np.ndarray:
     _require(len(model.mean_ned_mps) == 3 and _finite(*model.mean_ned_mps), "dryden", "mean_ned_mps",
              "must be 3 finite numbers")
@@ -179,13 +201,12 @@ def _dryden(model: DrydenWind, n: int, dt: float, rng: np.random.Generator) -> n
     _require(ok, "dryden", "airspeed_mps", "must be > 0")
     _require(_finite(model.heading_rad), "dryden", "heading_rad", "must be finite")
     gusts = np.empty((n, 3))
-    for axis, (f, g, h) in enumerate(dryden_filters(model)):
-        phi, chol = _discretise(f, g, dt, math.pi)
+    filters = _discrete_filters(model.w20_mps, model.altitude_m, model.airspeed_mps, dt)
+    for axis, (phi, chol, h, start) in enumerate(filters):
         # Start in the stationary distribution so the series has no start-up transient.
-        stationary = _stationary_covariance(phi, chol)
-        state = np.linalg.cholesky(stationary) @ rng.standard_normal(len(f))
-        noise = rng.standard_normal((n, len(f)))
-        gusts[:, axis] = _forming_filter(phi, chol, h[0], state, noise)
+        state = start @ rng.standard_normal(len(phi))
+        noise = rng.standard_normal((n, len(phi)))
+        gusts[:, axis] = _forming_filter(phi, chol, h, state, noise)
     c, s = math.cos(model.heading_rad), math.sin(model.heading_rad)
     out = np.empty((n, 3))
     out[:, 0] = model.mean_ned_mps[0] + c * gusts[:, 0] - s * gusts[:, 1]
