@@ -22,6 +22,7 @@ COMMANDS = {
     "faults": "fly the fault table: every fault class and intensity on short missions",
     "design": "design the autopilot gains for a vehicle parameter file",
     "examples": "list the example missions, or copy them out to edit",
+    "offboard": "fly a mission on a PX4 or ArduPilot autopilot as its companion computer",
 }
 """Sub-commands in the order ``--help`` shows them; each is ``smoothflight.cli.<name>_cmd``."""
 
