@@ -5,7 +5,8 @@ first-order pull towards the setpoint's position (time constant ``TAU_S``), so a
 stream is tracked within a known lag; it lands at ``LAND_SPEED_MPS`` on NAV_LAND and disarms on
 the ground. What it checks is what PX4 checks: OFFBOARD only with setpoints in the last second,
 AUTO.LOITER when they stop for 0.5 s. Time runs ``speedup`` times faster than the wall clock and
-is what it reports as ``time_boot_ms``. Everything it received is kept for the test to inspect.
+is what it reports as ``time_boot_ms``; when the thread is descheduled its clock slips rather than
+running a burst of ticks. Everything it received is kept for the test to inspect.
 """
 
 from __future__ import annotations
@@ -57,6 +58,8 @@ class KinematicAutopilot:
         self.v = [0.0, 0.0, 0.0]
         self.yaw = 0.0
         self.armed = False
+        self.frozen = False
+        """True: it stays where it is whatever it is asked (a vehicle that cannot follow)."""
         self.custom_mode = READY
         self.received = Received()
         self._last_setpoint_s = -1e9
@@ -97,6 +100,10 @@ class KinematicAutopilot:
             delay = start + self.t_s / self.speedup - time.monotonic()
             if delay > 0:
                 time.sleep(delay)
+            elif delay < -2.0 * TS_S / self.speedup:
+                # Descheduled: the clock slips instead of catching up in a burst, so a gap in the
+                # companion's setpoints is one the companion made, not one this thread's burst made.
+                start -= delay
 
     def _receive(self) -> None:
         while (msg := self.conn.recv_match(blocking=False)) is not None:
@@ -137,7 +144,9 @@ class KinematicAutopilot:
         if self.custom_mode == OFFBOARD and self.t_s - self._last_setpoint_s > 0.5:
             self._mode(LOITER)
         sp = self._setpoint
-        if self.armed and self.custom_mode == OFFBOARD and sp is not None:
+        if self.frozen:
+            self.v = [0.0, 0.0, 0.0]
+        elif self.armed and self.custom_mode == OFFBOARD and sp is not None:
             target = (sp.x, sp.y, sp.z)
             feed = (sp.vx, sp.vy, sp.vz)
             self.v = [sv + (t - p) / TAU_S for sv, t, p in zip(feed, target, self.p, strict=True)]

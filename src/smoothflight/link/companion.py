@@ -227,7 +227,7 @@ class Companion:
             if view.system and view.position is not None and view.home is not None and view.boot_s >= 0.0:
                 break
             if now > deadline:
-                raise LinkError(f"no {self._missing()} from the autopilot within {self.settings.wait_s:g} s")
+                raise LinkError(f"no {self._missing()} within {self.settings.wait_s:g} s")
         family = flavour_of_autopilot(view.autopilot)
         wanted = self.settings.flavour
         if wanted is None and family is None:
@@ -249,7 +249,7 @@ class Companion:
     def _missing(self) -> str:
         view = self.view
         if not view.system:
-            return "HEARTBEAT (component 1)"
+            return "HEARTBEAT from an autopilot (component 1)"
         if view.position is None:
             return f"position (LOCAL_POSITION_NED) from system {view.system}"
         if view.home is None:
@@ -279,14 +279,20 @@ class Companion:
             while self.running and self.view.boot_s >= self._tick_time(self._tick + 1):
                 self._tick += 1
                 self._on_tick(self._stream_t0 + self._tick * self._ts)
+        return self._flight()
+
+    def _flight(self) -> Flight:
+        """The flight recorded; one that ended before the FSM started holds that moment's row."""
         assert self._end is not None
+        if not self._record.rows:
+            self._fsm_t0 = self._tick_time(self._tick)
+            self._record_tick(self._fsm_t0)
         return self._record.flight(self._state.events, *self._end, safe_landing=self._safe_landing)
 
     def interrupt(self) -> Flight:
         """Stop where it is (Ctrl-C): no more setpoints; the flight so far."""
         self._finish(EndReason.INTERRUPTED, "interrupted by the user", 130)
-        assert self._end is not None
-        return self._record.flight(self._state.events, *self._end, safe_landing=self._safe_landing)
+        return self._flight()
 
     @property
     def running(self) -> bool:
@@ -407,12 +413,7 @@ class Companion:
             report = met_report(self._outputs)
         before = self._state.mode
         self._state, self._outputs = step(self._state, report)
-        reference = self._setpoint_outputs()
-        self._record.add(
-            t_s - self._fsm_t0, reference, 0 if self._pilot else 1, view.on_ground,
-            self.frame.to_mission(*view.position) if self.frame and view.position else None,
-            view.velocity, view.attitude, view.rates,
-        )
+        reference = self._record_tick(t_s)
         mode = self._state.mode
         if self.phase is Phase.FLYING and not self._pilot:
             self._watch_deviation(t_s, reference)
@@ -431,6 +432,17 @@ class Companion:
                 self._finish(EndReason.END, f"landed and disarmed at t = {t_s - self._fsm_t0:.2f} s", code)
             elif t_s - self._phase_t0 > LAND_TIMEOUT_S:
                 self._fail(f"the autopilot did not disarm within {LAND_TIMEOUT_S:g} s of NAV_LAND")
+
+    def _record_tick(self, t_s: float) -> Outputs:
+        """Log the reference in force (as streamed) and the vehicle's latest report; the reference."""
+        view = self.view
+        reference = self._setpoint_outputs()
+        position = self.frame.to_mission(*view.position) if self.frame and view.position else None
+        self._record.add(
+            t_s - self._fsm_t0, reference, 0 if self._pilot else 1, view.on_ground, position,
+            view.velocity, view.attitude, view.rates,
+        )
+        return reference
 
     def _watch_mode(self, t_s: float) -> None:
         """A pilot took over when the autopilot left the setpoint mode; the mode back hands it over."""
