@@ -1,12 +1,14 @@
-"""A kinematic PX4-like autopilot on a loopback UDP port, for the companion's tests.
+"""A kinematic PX4-like (or ArduPilot-like) autopilot on a loopback UDP port, for the companion's tests.
 
 It is no vehicle model: in OFFBOARD it moves its position by the setpoint's velocity plus a
 first-order pull towards the setpoint's position (time constant ``TAU_S``), so a perfect setpoint
 stream is tracked within a known lag; it lands at ``LAND_SPEED_MPS`` on NAV_LAND and disarms on
 the ground. What it checks is what PX4 checks: OFFBOARD only with setpoints in the last second,
-AUTO.LOITER when they stop for 0.5 s. Time runs ``speedup`` times faster than the wall clock and
-is what it reports as ``time_boot_ms``; when the thread is descheduled its clock slips rather than
-running a burst of ticks. Everything it received is kept for the test to inspect.
+AUTO.LOITER when they stop for 0.5 s. As ArduPilot, GUIDED flies setpoints only once airborne,
+after a NAV_TAKEOFF has climbed to its height at ``TAKEOFF_CLIMB_MPS``. Time runs ``speedup``
+times faster than the wall clock and is what it reports as ``time_boot_ms``; when the thread is
+descheduled its clock slips rather than running a burst of ticks. Everything it received is kept
+for the test to inspect.
 """
 
 from __future__ import annotations
@@ -30,6 +32,10 @@ POSCTL = 3 << 16
 LOITER = 4 << 16 | 3 << 24
 LAND = 4 << 16 | 6 << 24
 READY = 4 << 16 | 1 << 24
+COPTER = {"guided": 4, "loiter": 5, "land": 9, "ready": 0, "pilot": 0}
+"""ArduPilot Copter's mode numbers (STABILIZE 0 stands for the pilot's and the ground's mode)."""
+PX4 = {"guided": OFFBOARD, "loiter": LOITER, "land": LAND, "ready": READY, "pilot": POSCTL}
+TAKEOFF_CLIMB_MPS = 1.0
 HOME = (47.397742, 8.545594, 488.0)
 ORIGIN_OFFSET = (3.0, -2.0, 0.5)
 """Home's LOCAL_NED position: the EKF origin is not at home, as on a real vehicle."""
@@ -47,7 +53,13 @@ class Received:
 class KinematicAutopilot:
     """Runs in a thread from ``start`` until ``stop``; the companion connects with udpout to ``port``."""
 
-    def __init__(self, speedup: float = 10.0, position: bool = True, home: bool = True) -> None:
+    def __init__(
+        self, speedup: float = 10.0, position: bool = True, home: bool = True, flavour: str = "px4"
+    ) -> None:
+        self.copter = flavour == "ardupilot"
+        self.modes = COPTER if self.copter else PX4
+        self.takeoff_alt_m: float | None = None
+        """ArduPilot: the height its NAV_TAKEOFF climbs to, until it is there (then None)."""
         self.conn = mavutil.mavlink_connection("udpin:127.0.0.1:0", source_system=1, source_component=1)
         self.port = int(self.conn.port.getsockname()[1])
         self.speedup = speedup
@@ -60,7 +72,7 @@ class KinematicAutopilot:
         self.armed = False
         self.frozen = False
         """True: it stays where it is whatever it is asked (a vehicle that cannot follow)."""
-        self.custom_mode = READY
+        self.custom_mode = self.modes["ready"]
         self.received = Received()
         self._last_setpoint_s = -1e9
         self._setpoint: Any = None
@@ -121,8 +133,8 @@ class KinematicAutopilot:
     def _command(self, msg: Any) -> None:
         accepted, denied = mavlink.MAV_RESULT_ACCEPTED, mavlink.MAV_RESULT_DENIED
         if msg.command == mavlink.MAV_CMD_DO_SET_MODE:
-            mode = int(msg.param2) << 16 | int(msg.param3) << 24
-            if mode == OFFBOARD and self.t_s - self._last_setpoint_s > 1.0:
+            mode = int(msg.param2) if self.copter else int(msg.param2) << 16 | int(msg.param3) << 24
+            if mode == OFFBOARD and not self.copter and self.t_s - self._last_setpoint_s > 1.0:
                 self._ack(msg, denied)
                 return
             self._mode(mode)
@@ -131,8 +143,12 @@ class KinematicAutopilot:
             self.armed = msg.param1 == 1.0
             self._ack(msg, accepted)
         elif msg.command == mavlink.MAV_CMD_NAV_LAND:
-            self._mode(LAND)
+            self._mode(self.modes["land"])
             self._ack(msg, accepted)
+        elif msg.command == mavlink.MAV_CMD_NAV_TAKEOFF and self.copter:
+            ok = self.armed and self.custom_mode == COPTER["guided"]
+            self.takeoff_alt_m = msg.param7 if ok else None
+            self._ack(msg, accepted if ok else denied)
         elif msg.command == mavlink.MAV_CMD_REQUEST_MESSAGE:
             if int(msg.param1) == mavlink.MAVLINK_MSG_ID_HOME_POSITION and self.send_home:
                 self._home()
@@ -141,17 +157,22 @@ class KinematicAutopilot:
             self._ack(msg, accepted)
 
     def _step(self) -> None:
-        if self.custom_mode == OFFBOARD and self.t_s - self._last_setpoint_s > 0.5:
+        if not self.copter and self.custom_mode == OFFBOARD and self.t_s - self._last_setpoint_s > 0.5:
             self._mode(LOITER)
         sp = self._setpoint
+        guided = self.armed and self.custom_mode == self.modes["guided"]
         if self.frozen:
             self.v = [0.0, 0.0, 0.0]
-        elif self.armed and self.custom_mode == OFFBOARD and sp is not None:
+        elif guided and self.takeoff_alt_m is not None:
+            self.v = [0.0, 0.0, -TAKEOFF_CLIMB_MPS]
+            if ORIGIN_OFFSET[2] - self.p[2] >= self.takeoff_alt_m:
+                self.takeoff_alt_m = None
+        elif guided and sp is not None and (not self.copter or self.p[2] < ORIGIN_OFFSET[2]):
             target = (sp.x, sp.y, sp.z)
             feed = (sp.vx, sp.vy, sp.vz)
             self.v = [sv + (t - p) / TAU_S for sv, t, p in zip(feed, target, self.p, strict=True)]
             self.yaw = sp.yaw
-        elif self.armed and self.custom_mode == LAND:
+        elif self.armed and self.custom_mode == self.modes["land"]:
             self.v = [0.0, 0.0, LAND_SPEED_MPS]
         else:
             self.v = [0.0, 0.0, 0.0]
@@ -159,9 +180,9 @@ class KinematicAutopilot:
         if self.p[2] >= ORIGIN_OFFSET[2]:
             self.p[2] = ORIGIN_OFFSET[2]
             self.v[2] = min(self.v[2], 0.0)
-            if self.custom_mode == LAND and self.armed:
+            if self.custom_mode == self.modes["land"] and self.armed:
                 self.armed = False
-                self._mode(READY)
+                self._mode(self.modes["ready"])
 
     def _home(self) -> None:
         lat, lon, alt = HOME
@@ -176,7 +197,9 @@ class KinematicAutopilot:
             armed = mavlink.MAV_MODE_FLAG_SAFETY_ARMED if self.armed else 0
             base = mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | armed
             mav.heartbeat_send(
-                mavlink.MAV_TYPE_HELICOPTER, mavlink.MAV_AUTOPILOT_PX4, base, self.custom_mode,
+                mavlink.MAV_TYPE_HELICOPTER,
+                mavlink.MAV_AUTOPILOT_ARDUPILOTMEGA if self.copter else mavlink.MAV_AUTOPILOT_PX4,
+                base, self.custom_mode,
                 mavlink.MAV_STATE_ACTIVE,
             )
         if not self.send_position:

@@ -114,6 +114,30 @@ def test_a_mission_is_flown_through_offboard_and_landed_by_the_autopilot(mission
     assert (tmp_path / "f.tlog").stat().st_size > 0
 
 
+def test_on_ardupilot_guided_is_entered_armed_and_taken_off_before_the_stream_flies(mission, tmp_path):
+    autopilot = KinematicAutopilot(SPEEDUP, flavour="ardupilot").start()
+    log = tmp_path / "flight.csv"
+    try:
+        code = _offboard(autopilot, mission, "--takeoff-alt", "1.5", "--log", str(log)).join()
+    finally:
+        autopilot.stop()
+    assert code == 0
+    (mode_s, mode), = _commands(autopilot, mavlink.MAV_CMD_DO_SET_MODE)
+    assert mode.param2 == 4
+    (armed_s, _), = _commands(autopilot, mavlink.MAV_CMD_COMPONENT_ARM_DISARM)
+    (takeoff_s, takeoff), = _commands(autopilot, mavlink.MAV_CMD_NAV_TAKEOFF)
+    assert mode_s < armed_s < takeoff_s and takeoff.param7 == 1.5
+    # The stream pauses during the autopilot's climb and resumes at 1.5 m, held there until the
+    # rendered takeoff passes it.
+    resumed_s, resumed = next((t, msg) for t, msg in autopilot.received.setpoints if t > takeoff_s)
+    assert ORIGIN_OFFSET[2] - resumed.z == pytest.approx(1.5) and resumed.vz == 0.0
+    climb_s = resumed_s - takeoff_s
+    # Within TAKEOFF_REACHED_M = 0.2 m of the height, climbing at 1 m/s: 1.3 s.
+    assert climb_s == pytest.approx((1.5 - 0.2) / 1.0, abs=0.1)
+    flight = read_log(log)
+    assert min(-flight["z_fsm"][flight["m0"] == Mode.TAKEOFF]) == pytest.approx(1.5)
+
+
 def test_pilot_takeover_goes_to_pilot_assist_and_the_plan_is_rejoined(mission, capsys):
     autopilot = KinematicAutopilot(SPEEDUP).start()
     try:
