@@ -437,12 +437,21 @@ class Companion:
         """Log the reference in force (as streamed) and the vehicle's latest report; the reference."""
         view = self.view
         reference = self._setpoint_outputs()
-        position = self.frame.to_mission(*view.position) if self.frame and view.position else None
+        state = view.state_at(t_s)
+        if state is None or self.frame is None:
+            self._record.add(t_s - self._fsm_t0, reference, self._m_a, view.on_ground, None,
+                             view.velocity, view.attitude, view.rates)
+            return reference
+        (x, y, z, vx, vy, vz), (phi, theta, psi, p, q, r) = state
         self._record.add(
-            t_s - self._fsm_t0, reference, 0 if self._pilot else 1, view.on_ground, position,
-            view.velocity, view.attitude, view.rates,
+            t_s - self._fsm_t0, reference, self._m_a, view.on_ground, self.frame.to_mission(x, y, z),
+            (vx, vy, vz), (phi, theta, psi), (p, q, r),
         )
         return reference
+
+    @property
+    def _m_a(self) -> int:
+        return 0 if self._pilot else 1
 
     def _watch_mode(self, t_s: float) -> None:
         """A pilot took over when the autopilot left the setpoint mode; the mode back hands it over."""
