@@ -36,6 +36,7 @@ COPTER = {"guided": 4, "loiter": 5, "land": 9, "ready": 0, "pilot": 0}
 """ArduPilot Copter's mode numbers (STABILIZE 0 stands for the pilot's and the ground's mode)."""
 PX4 = {"guided": OFFBOARD, "loiter": LOITER, "land": LAND, "ready": READY, "pilot": POSCTL}
 TAKEOFF_CLIMB_MPS = 1.0
+WALL_LOSS_S = 0.25
 HOME = (47.397742, 8.545594, 488.0)
 ORIGIN_OFFSET = (3.0, -2.0, 0.5)
 """Home's LOCAL_NED position: the EKF origin is not at home, as on a real vehicle."""
@@ -75,6 +76,7 @@ class KinematicAutopilot:
         self.custom_mode = self.modes["ready"]
         self.received = Received()
         self._last_setpoint_s = -1e9
+        self._last_setpoint_wall = -1e9
         self._setpoint: Any = None
         self._stop = threading.Event()
         self._lock = threading.Lock()
@@ -123,6 +125,7 @@ class KinematicAutopilot:
             if kind == "SET_POSITION_TARGET_LOCAL_NED":
                 self.received.setpoints.append((self.t_s, msg))
                 self._setpoint, self._last_setpoint_s = msg, self.t_s
+                self._last_setpoint_wall = time.monotonic()
             elif kind == "COMMAND_LONG":
                 self.received.commands.append((self.t_s, msg))
                 self._command(msg)
@@ -157,7 +160,7 @@ class KinematicAutopilot:
             self._ack(msg, accepted)
 
     def _step(self) -> None:
-        if not self.copter and self.custom_mode == OFFBOARD and self.t_s - self._last_setpoint_s > 0.5:
+        if not self.copter and self.custom_mode == OFFBOARD and self._setpoints_lost():
             self._mode(LOITER)
         sp = self._setpoint
         guided = self.armed and self.custom_mode == self.modes["guided"]
@@ -183,6 +186,12 @@ class KinematicAutopilot:
             if self.custom_mode == self.modes["land"] and self.armed:
                 self.armed = False
                 self._mode(self.modes["ready"])
+
+    def _setpoints_lost(self) -> bool:
+        """PX4's COM_OF_LOSS_T, 0.5 s of its time; and WALL_LOSS_S of the wall clock, so that a test
+        machine busy for a few tens of milliseconds is not taken for a companion that stopped."""
+        wall = time.monotonic() - self._last_setpoint_wall
+        return self.t_s - self._last_setpoint_s > 0.5 and wall > WALL_LOSS_S
 
     def _home(self) -> None:
         lat, lon, alt = HOME
