@@ -55,8 +55,19 @@ class KinematicAutopilot:
     """Runs in a thread from ``start`` until ``stop``; the companion connects with udpout to ``port``."""
 
     def __init__(
-        self, speedup: float = 10.0, position: bool = True, home: bool = True, flavour: str = "px4"
+        self,
+        speedup: float = 10.0,
+        position: bool = True,
+        home: bool = True,
+        flavour: str = "px4",
+        delay_ticks: int = 0,
+        echo: bool = True,
     ) -> None:
+        self.delay_ticks = delay_ticks
+        """A setpoint is flown this many ticks after it arrives (a slow link)."""
+        self.echo = echo
+        """Report the target flown in POSITION_TARGET_LOCAL_NED every tick, as PX4 does."""
+        self._arrived: list[tuple[int, Any]] = []
         self.copter = flavour == "ardupilot"
         self.modes = COPTER if self.copter else PX4
         self.takeoff_alt_m: float | None = None
@@ -102,7 +113,7 @@ class KinematicAutopilot:
             self.received.modes.append((self.t_s, custom_mode))
 
     def _run(self) -> None:
-        k = 0
+        k = self._k = 0
         start = time.monotonic()
         while not self._stop.is_set():
             with self._lock:
@@ -110,6 +121,7 @@ class KinematicAutopilot:
                 self._step()
                 self._send(k)
             k += 1
+            self._k = k
             self.t_s = k * TS_S
             delay = start + self.t_s / self.speedup - time.monotonic()
             if delay > 0:
@@ -124,7 +136,8 @@ class KinematicAutopilot:
             kind = msg.get_type()
             if kind == "SET_POSITION_TARGET_LOCAL_NED":
                 self.received.setpoints.append((self.t_s, msg))
-                self._setpoint, self._last_setpoint_s = msg, self.t_s
+                self._arrived.append((self._k + self.delay_ticks, msg))
+                self._last_setpoint_s = self.t_s
                 self._last_setpoint_wall = time.monotonic()
             elif kind == "COMMAND_LONG":
                 self.received.commands.append((self.t_s, msg))
@@ -162,6 +175,8 @@ class KinematicAutopilot:
     def _step(self) -> None:
         if not self.copter and self.custom_mode == OFFBOARD and self._setpoints_lost():
             self._mode(LOITER)
+        while self._arrived and self._arrived[0][0] <= self._k:
+            self._setpoint = self._arrived.pop(0)[1]
         sp = self._setpoint
         guided = self.armed and self.custom_mode == self.modes["guided"]
         if self.frozen:
@@ -215,6 +230,12 @@ class KinematicAutopilot:
             return
         mav.local_position_ned_send(boot_ms, *self.p, *self.v)
         mav.attitude_send(boot_ms, 0.0, 0.0, self.yaw, 0.0, 0.0, 0.0)
+        sp = self._setpoint
+        if self.echo and sp is not None and self.custom_mode == self.modes["guided"]:
+            mav.position_target_local_ned_send(
+                boot_ms, sp.coordinate_frame, sp.type_mask, sp.x, sp.y, sp.z, sp.vx, sp.vy, sp.vz,
+                0.0, 0.0, 0.0, sp.yaw, 0.0,
+            )
         if k % 10 == 0:
             on_ground = self.p[2] >= ORIGIN_OFFSET[2] - 0.01
             landed = mavlink.MAV_LANDED_STATE_ON_GROUND if on_ground else mavlink.MAV_LANDED_STATE_IN_AIR

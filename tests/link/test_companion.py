@@ -13,6 +13,7 @@ import threading
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 from pymavlink.dialects.v20 import common as mavlink
 
@@ -136,6 +137,33 @@ def test_on_ardupilot_guided_is_entered_armed_and_taken_off_before_the_stream_fl
     assert climb_s == pytest.approx((1.5 - 0.2) / 1.0, abs=0.1)
     flight = read_log(log)
     assert min(-flight["z_fsm"][flight["m0"] == Mode.TAKEOFF]) == pytest.approx(1.5)
+
+
+def _position_error(log: Path) -> float:
+    flight = read_log(log)
+    flying = (flight["m0"] >= Mode.TAKEOFF) & (flight["m0"] <= Mode.WP_LAND)
+    error = [np.abs(flight[axis] - flight[f"{axis}_fsm"])[flying].mean() for axis in ("x", "y", "z")]
+    return float(np.linalg.norm(error))
+
+
+def test_the_fsm_runs_ahead_by_the_delay_the_autopilots_echo_shows(mission, tmp_path):
+    """With setpoints flown 10 ticks late, a companion that did not lead would trail the
+    reference by v · 0.2 s (0.2 m at 1 m/s); leading by the echoed delay it tracks as well as
+    over a prompt link, and each setpoint is stamped for the time it is flown."""
+    errors = {}
+    for delay, echo in ((0, True), (10, True), (10, False)):
+        autopilot = KinematicAutopilot(SPEEDUP, delay_ticks=delay, echo=echo).start()
+        log = tmp_path / f"flight-{delay}-{echo}.csv"
+        try:
+            assert _offboard(autopilot, mission, "--log", str(log)).join() == 0
+        finally:
+            autopilot.stop()
+        errors[delay, echo] = _position_error(log)
+        if delay and echo:
+            leads = [msg.time_boot_ms / 1000.0 - t for t, msg in autopilot.received.setpoints[-200:]]
+            assert np.median(leads) == pytest.approx(delay * 0.02, abs=0.045)
+    assert errors[10, False] > 3.0 * errors[0, True]
+    assert errors[10, True] < 1.5 * errors[0, True] + 0.005
 
 
 def test_pilot_takeover_goes_to_pilot_assist_and_the_plan_is_rejoined(mission, capsys):

@@ -22,6 +22,7 @@ import math
 import os
 import struct
 import time
+from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import StrEnum
@@ -34,9 +35,10 @@ from smoothflight.fsm import FsmConfig, FsmState, Mode, Outputs, VehicleReport, 
 from smoothflight.fsm.render import met_report
 from smoothflight.link.companion_flavour import FLAVOURS, Flavour, FlavourModes, flavour_of_autopilot
 from smoothflight.link.companion_frame import LocalFrame, frame_at_home
+from smoothflight.link.companion_lead import LeadEstimate
 from smoothflight.link.companion_monitor import DeviationWatch, LinkWatch
 from smoothflight.link.companion_record import FlightRecord
-from smoothflight.link.companion_view import AutopilotView
+from smoothflight.link.companion_view import HISTORY, AutopilotView
 from smoothflight.sim.loop import EndReason, Flight
 from smoothflight.trajectory.plan import Plan
 
@@ -78,7 +80,18 @@ TAKEOFF_TIMEOUT_S = 60.0
 WAIT_POLL_S = 0.02
 _ACCEPTED = frozenset({mavlink.MAV_RESULT_ACCEPTED, mavlink.MAV_RESULT_IN_PROGRESS})
 _RESULTS = {value: entry.name for value, entry in mavlink.enums["MAV_RESULT"].items()}
-_STREAMS = (mavlink.MAVLINK_MSG_ID_LOCAL_POSITION_NED, mavlink.MAVLINK_MSG_ID_ATTITUDE)
+_STREAMS = (
+    mavlink.MAVLINK_MSG_ID_LOCAL_POSITION_NED,
+    mavlink.MAVLINK_MSG_ID_ATTITUDE,
+    mavlink.MAVLINK_MSG_ID_POSITION_TARGET_LOCAL_NED,
+)
+_FLOAT32 = struct.Struct("<3f")
+
+
+def _as_sent(x: float, y: float, z: float) -> tuple[float, float, float]:
+    """A position as the wire carries it (float32), the key an echo is looked up by."""
+    a, b, c = _FLOAT32.unpack(_FLOAT32.pack(x, y, z))
+    return a, b, c
 EXTENDED_STATE_HZ = 5.0
 
 
@@ -155,6 +168,12 @@ class Companion:
         self._ts = self.settings.fsm.ts_s
         self._period = 1.0 / self.settings.rate_hz
         self._record = FlightRecord(plan, self._ts, "")
+        self.lead = LeadEstimate(self._ts)
+        self._ahead = 0
+        """Ticks the FSM runs ahead of the autopilot's clock (``companion_lead``)."""
+        self._rendered: deque[Outputs] = deque(maxlen=HISTORY)
+        """The streamed outputs of the latest FSM ticks, the newest last."""
+        self._in_force: Outputs = self._outputs
         self._link: LinkWatch | None = None
         self._deviation = DeviationWatch(self.settings.max_deviation_m)
         self._stream_t0 = math.nan
@@ -189,6 +208,8 @@ class Companion:
                         self._link.heard(self._wall(), msg.get_type() == "HEARTBEAT")
                     if msg.get_type() == "COMMAND_ACK":
                         self._acknowledged(msg)
+                    elif msg.get_type() == "POSITION_TARGET_LOCAL_NED":
+                        self.lead.echoed(msg.time_boot_ms / 1000.0, (msg.x, msg.y, msg.z))
             msg = self._conn.recv_match(blocking=False)
 
     def _beat(self) -> None:
@@ -286,7 +307,7 @@ class Companion:
         assert self._end is not None
         if not self._record.rows:
             self._fsm_t0 = self._tick_time(self._tick)
-            self._record_tick(self._fsm_t0)
+            self._record_tick(self._fsm_t0, self._outputs)
         return self._record.flight(self._state.events, *self._end, safe_landing=self._safe_landing)
 
     def interrupt(self) -> Flight:
@@ -406,20 +427,15 @@ class Companion:
                 self._fail(f"the autopilot disarmed in {self._state.mode.label}")
                 return
             self._watch_mode(t_s)
-        if self._pilot or self._was_pilot:
-            report = self._vehicle_report(0 if self._pilot else 1)
-            self._was_pilot = False
-        else:
-            report = met_report(self._outputs)
-        before = self._state.mode
-        self._state, self._outputs = step(self._state, report)
-        reference = self._record_tick(t_s)
-        mode = self._state.mode
+        self._render_ahead()
+        before = self._in_force.m0
+        reference = self._in_force = self._rendered[-1 - self._ahead]
+        self._record_tick(t_s, reference)
         if self.phase is Phase.FLYING and not self._pilot:
             self._watch_deviation(t_s, reference)
-        if self.phase is Phase.FLYING and mode is Mode.DESCENT and before is not Mode.DESCENT:
-            self._land(t_s, f"Descent at {-self._outputs.z:.1f} m: NAV_LAND for the last metre")
-        elif self.phase is Phase.FLYING and mode is Mode.END and not self.plan.mission.lands:
+        if self.phase is Phase.FLYING and reference.m0 == Mode.DESCENT and before != Mode.DESCENT:
+            self._land(t_s, f"Descent at {-reference.z:.1f} m: NAV_LAND for the last metre")
+        elif self.phase is Phase.FLYING and reference.m0 == Mode.END and not self.plan.mission.lands:
             self._set_mode(modes.hold)
             self._notify("End: the mission ends in the air; the autopilot holds there")
             self._finish(EndReason.END, f"mission flown; holding at t = {t_s - self._fsm_t0:.2f} s", 0)
@@ -433,21 +449,37 @@ class Companion:
             elif t_s - self._phase_t0 > LAND_TIMEOUT_S:
                 self._fail(f"the autopilot did not disarm within {LAND_TIMEOUT_S:g} s of NAV_LAND")
 
-    def _record_tick(self, t_s: float) -> Outputs:
-        """Log the reference in force (as streamed) and the vehicle's latest report; the reference."""
+    def _render_ahead(self) -> None:
+        """Step the FSM once for this tick, and once more (up to the lead) or not at all (down
+        to it) while its lead differs from the delay measured; none of it while a pilot has the
+        vehicle, whose own state the FSM then follows."""
+        target = 0 if (self._pilot or self._was_pilot or self.phase is not Phase.FLYING) else self.lead.ticks
+        if self._pilot or self._was_pilot:
+            self._ahead = 0
+        steps = 1 + (target > self._ahead) - (target < self._ahead)
+        for _ in range(steps):
+            if self._pilot or self._was_pilot:
+                report = self._vehicle_report(0 if self._pilot else 1)
+                self._was_pilot = False
+            else:
+                report = met_report(self._outputs)
+            self._state, self._outputs = step(self._state, report)
+            self._rendered.append(self._setpoint_outputs(self._outputs))
+        self._ahead = min(self._ahead + steps - 1, len(self._rendered) - 1)
+
+    def _record_tick(self, t_s: float, reference: Outputs) -> None:
+        """Log the reference in force at ``t_s`` (as streamed) and the vehicle's report for it."""
         view = self.view
-        reference = self._setpoint_outputs()
         state = view.state_at(t_s)
         if state is None or self.frame is None:
             self._record.add(t_s - self._fsm_t0, reference, self._m_a, view.on_ground, None,
                              view.velocity, view.attitude, view.rates)
-            return reference
+            return
         (x, y, z, vx, vy, vz), (phi, theta, psi, p, q, r) = state
         self._record.add(
             t_s - self._fsm_t0, reference, self._m_a, view.on_ground, self.frame.to_mission(x, y, z),
             (vx, vy, vz), (phi, theta, psi), (p, q, r),
         )
-        return reference
 
     @property
     def _m_a(self) -> int:
@@ -487,10 +519,9 @@ class Companion:
         self._enter(Phase.LANDING, t_s)
         self._command(mavlink.MAV_CMD_NAV_LAND, 0, 0, 0, math.nan, math.nan, math.nan, math.nan)
 
-    def _setpoint_outputs(self) -> Outputs:
+    def _setpoint_outputs(self, out: Outputs) -> Outputs:
         """The FSM's outputs as streamed: on ArduPilot, the climb is held at the NAV_TAKEOFF height
         until the rendered takeoff passes it (the vehicle is already there)."""
-        out = self._outputs
         floor = -self.settings.takeoff_alt_m
         climbing = out.m0 <= Mode.TAKEOFF and out.z > floor
         if self.modes.takeoff_first and climbing and self.phase is Phase.FLYING:
@@ -499,9 +530,13 @@ class Companion:
 
     def _send_setpoint(self) -> None:
         assert self.frame is not None
-        out = self._setpoint_outputs() if self.phase is Phase.FLYING else self._outputs
-        x, y, z = self.frame.to_autopilot(out.x, out.y, out.z)
-        boot_ms = round(1000.0 * self.view.boot_s) & 0xFFFFFFFF
+        flying = self.phase is Phase.FLYING and self._rendered
+        out = self._rendered[-1] if flying else self._outputs
+        x, y, z = _as_sent(*self.frame.to_autopilot(out.x, out.y, out.z))
+        t_s = self._tick_time(self._tick)
+        self.lead.sent(t_s, (x, y, z), math.sqrt(out.vx**2 + out.vy**2 + out.vz**2))
+        # The time the setpoint is for: this tick's, plus the FSM's lead.
+        boot_ms = round(1000.0 * (t_s + self._ahead * self._ts)) & 0xFFFFFFFF
         self._conn.mav.set_position_target_local_ned_send(
             boot_ms, self.view.system, 1, mavlink.MAV_FRAME_LOCAL_NED, TYPE_MASK,
             x, y, z, out.vx, out.vy, out.vz, 0.0, 0.0, 0.0, out.psi, 0.0,
