@@ -75,6 +75,8 @@ HOLD_S = 2.0
 """After a deviation, the hold lasts this long (autopilot time) before the landing is commanded."""
 LAND_TIMEOUT_S = 120.0
 """Autopilot time allowed from NAV_LAND to the disarm."""
+ENGAGE_TIMEOUT_S = 10.0
+"""Autopilot time allowed for the setpoint mode, and then the arm, to show in its HEARTBEAT."""
 TAKEOFF_TIMEOUT_S = 60.0
 """Autopilot time allowed for ArduPilot's NAV_TAKEOFF climb."""
 WAIT_POLL_S = 0.02
@@ -350,7 +352,13 @@ class Companion:
         self._command(command, *params)
 
     def _acknowledged(self, ack) -> None:
-        if self._asked and ack.command == self._asked_command[0] and ack.result not in _ACCEPTED:
+        """An accepted command is not repeated (the phase's own check sees it done, or its timeout
+        that it never was); a refused one ends the flight."""
+        if not self._asked or ack.command != self._asked_command[0]:
+            return
+        if ack.result in _ACCEPTED:
+            self._asked = ""
+        else:
             self._fail(f"the autopilot refused to {self._asked}: {_RESULTS.get(ack.result, ack.result)}")
 
     def _fail(self, why: str) -> None:
@@ -372,6 +380,10 @@ class Companion:
             self._enter(Phase.ENGAGING, t_s)
             self._ask(f"enter {modes.guided_name}", mavlink.MAV_CMD_DO_SET_MODE,
                       mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, *modes.guided)
+        elif phase in (Phase.ENGAGING, Phase.ARMING) and t_s - self._phase_t0 > ENGAGE_TIMEOUT_S:
+            what = f"enter {modes.guided_name}" if phase is Phase.ENGAGING else "arm"
+            self._fail(f"the autopilot did not {what} within {ENGAGE_TIMEOUT_S:g} s")
+            return
         elif phase is Phase.ENGAGING and modes.is_guided(view.custom_mode):
             self._enter(Phase.ARMING, t_s)
             self._ask("arm", mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1.0)
