@@ -8,6 +8,7 @@ commands, the frame, and what the companion does when the autopilot changes mode
 
 from __future__ import annotations
 
+import json
 import math
 import threading
 import time
@@ -15,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from pymavlink import mavutil
 from pymavlink.dialects.v20 import common as mavlink
 
 from smoothflight.cli.main import main
@@ -110,9 +112,19 @@ def test_a_mission_is_flown_through_offboard_and_landed_by_the_autopilot(mission
     assert runs == [Mode.GROUND, Mode.RUNUP, Mode.TAKEOFF, Mode.HOVER, Mode.WP_FOLLOW, Mode.HOVER,
                     Mode.WP_LAND, Mode.DESCENT]
     out = capsys.readouterr()
-    assert '"outcome": "completed"' in out.out
+    result = json.loads(out.out)
+    assert result["outcome"] == "completed"
     assert "NAV_LAND" in out.err
-    assert (tmp_path / "f.tlog").stat().st_size > 0
+    # The same summary fly prints, key for key.
+    assert main(["fly", str(mission), "--json"]) == 0
+    assert result.keys() == json.loads(capsys.readouterr().out).keys()
+    # The tlog reads back with pymavlink and holds every setpoint the autopilot received.
+    tlog = mavutil.mavlink_connection(str(tmp_path / "f.tlog"))
+    logged = 0
+    while tlog.recv_match(type="SET_POSITION_TARGET_LOCAL_NED") is not None:
+        logged += 1
+    tlog.close()
+    assert logged == len(setpoints)
 
 
 def test_on_ardupilot_guided_is_entered_armed_and_taken_off_before_the_stream_flies(mission, tmp_path):
