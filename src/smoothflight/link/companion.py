@@ -301,7 +301,12 @@ class Companion:
             self._retry()
             while self.running and self.view.boot_s >= self._tick_time(self._tick + 1):
                 self._tick += 1
-                self._on_tick(self._stream_t0 + self._tick * self._ts)
+                self._on_tick(self._tick_time(self._tick))
+            # Once per batch of ticks: after a stall, only the newest setpoint is worth sending.
+            t_s = self._tick_time(self._tick)
+            if self._streaming and t_s >= self._next_send - 1e-9:
+                self._send_setpoint()
+                self._next_send = max(self._next_send + self._period, t_s + 0.5 * self._period)
         return self._flight()
 
     def _flight(self) -> Flight:
@@ -373,7 +378,7 @@ class Companion:
         self._command(mavlink.MAV_CMD_DO_SET_MODE, mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, *mode)
 
     def _on_tick(self, t_s: float) -> None:
-        """One T_s of autopilot time: the phase's step, the FSM's tick, the setpoint when due."""
+        """One T_s of autopilot time: the phase's step and the FSM's tick."""
         view, modes = self.view, self.modes
         phase = self.phase
         if phase is Phase.PRIMING and t_s - self._phase_t0 >= PRIME_S:
@@ -406,9 +411,6 @@ class Companion:
                 return
         if self.phase in (Phase.FLYING, Phase.HOLDING, Phase.LANDING):
             self._fly_tick(t_s)
-        if self._streaming and t_s >= self._next_send - 1e-9:
-            self._send_setpoint()
-            self._next_send = max(self._next_send + self._period, t_s + 0.5 * self._period)
 
     def _enter(self, phase: Phase, t_s: float) -> None:
         self._done_asking()
