@@ -13,6 +13,7 @@ from smoothflight.errors import MissionError
 from smoothflight.link.companion import TYPE_MASK
 from smoothflight.link.companion_flavour import FLAVOURS, Flavour, flavour_of_autopilot
 from smoothflight.link.companion_frame import frame_at_home, home_distance_m
+from smoothflight.link.companion_lead import MAX_LEAD_S, LeadEstimate
 from smoothflight.link.companion_monitor import DEVIATION_HOLD_S, SILENCE_S, DeviationWatch, LinkWatch
 from smoothflight.link.companion_record import body_velocity
 from smoothflight.mission import Home, Mission, Waypoint
@@ -104,3 +105,26 @@ def test_body_velocity_inverts_the_ned_rotation(ned, phi, theta, psi):
     u, v, w = body_velocity(ned, (phi, theta, psi))
     back = ned_velocity(np.array(u), np.array(v), np.array(w), phi, theta, psi)
     assert np.allclose([float(c) for c in back], ned, atol=1e-9)
+
+
+def test_the_lead_is_the_median_echo_delay_of_moving_setpoints():
+    lead = LeadEstimate(0.02)
+    assert lead.ticks == 0
+    for k in range(40):
+        t = 0.02 * k
+        lead.sent(t, (float(k), 0.0, -3.0), speed_mps=1.0)
+        lead.sent(t, (99.0, 0.0, -3.0), speed_mps=0.0)  # a hover's repeat: never sampled
+        lead.echoed(t + 0.14 + (0.02 if k % 5 == 0 else 0.0), (float(k), 0.0, -3.0))
+        lead.echoed(t + 0.5, (99.0, 0.0, -3.0))
+    assert lead.delay_s == pytest.approx(0.14)
+    assert lead.ticks == 7
+    for k in range(40, 80):  # an echo of a position never sent changes nothing
+        lead.echoed(0.02 * k, (-1.0, -1.0, -1.0))
+    assert lead.ticks == 7
+
+
+def test_the_lead_is_bounded():
+    lead = LeadEstimate(0.02)
+    lead.sent(0.0, (1.0, 2.0, 3.0), speed_mps=2.0)
+    lead.echoed(3.0, (1.0, 2.0, 3.0))
+    assert lead.ticks == round(MAX_LEAD_S / 0.02)
