@@ -14,8 +14,10 @@ from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 
-from smoothflight.errors import SmoothflightError
+from smoothflight.errors import SmoothflightError, UnknownNameError
 from smoothflight.formats import load_mission
+from smoothflight.fsm import FsmConfig
+from smoothflight.fsm.variant import Variant, variant_by_name
 from smoothflight.mission import Mission, check_turns
 from smoothflight.plant.trim import TrimPoint
 from smoothflight.sim.configurations import CATMULL_ROM_ALPHA, configuration
@@ -29,7 +31,7 @@ from smoothflight.sim.vehicle import Vehicle, load_vehicle
 from smoothflight.trajectory.feasibility import flyable_plan
 from smoothflight.trajectory.plan import Plan, PlanOptions, PositionMode
 
-__all__ = ["ApiError", "Flight", "campaign", "fly", "load_mission", "plan", "trim"]
+__all__ = ["ApiError", "Flight", "campaign", "fly", "load_mission", "montecarlo", "plan", "trim"]
 
 POSITIONS = ("linear", "catmull-rom", "cardinal")
 """``position`` of :func:`plan`: straight lines, Catmull-Rom (cardinal with α = ½), or a cardinal
@@ -110,10 +112,22 @@ def _smoothing(options: PlanOptions) -> str:
     return f"{shape}, {options.speed.value} speed"
 
 
-def _plan_for(what: Plan | Mission | str | Path, config: str | None) -> Plan:
+def _variant(name: str) -> Variant:
+    try:
+        return variant_by_name(name)
+    except UnknownNameError as error:
+        raise ApiError(f"variant: {error}") from None
+
+
+def _plan_for(what: Plan | Mission | str | Path, config: str | None, variant: Variant) -> Plan:
     if not isinstance(what, Plan):
         options = configuration(config).options() if config is not None else plan_options()
-        return flyable_plan(_mission(what), options)
+        return flyable_plan(_mission(what), variant.plan_options(options))
+    if what.options.takeoff is not variant.takeoff:
+        raise ApiError(
+            f"variant: {variant.name!r} takes off {variant.takeoff.value}; the plan's takeoff is "
+            f"{what.options.takeoff.value}"
+        )
     if config is not None:
         wanted, given = configuration(config).options(what.options.ends), what.options
         if (wanted.position, wanted.speed) != (given.position, given.speed) or (
@@ -132,20 +146,27 @@ def fly(
     params: str | Path | None = None,
     gains: str | Path | None = None,
     vehicle: Vehicle | None = None,
+    variant: str = "smoothflight",
 ) -> Flight:
     """Fly a plan, a mission or a mission file on the X-Cell model in the paper's turning wind of
     ``wind`` m/s seeded by ``seed``, as ``smoothflight fly`` does. ``config`` names a §7.1
     configuration (nn, nr, sn, sr, ss): it smooths a mission, and a plan must have been smoothed
     that way. ``params`` and ``gains`` (files) or ``vehicle`` (:func:`load_vehicle`) fly another
-    vehicle; ``estimator="ekf"`` flies on the Kalman filter's estimate."""
+    vehicle; ``estimator="ekf"`` flies on the Kalman filter's estimate; ``variant="paper"`` flies the
+    paper's heading, takeoff and rendering (``fsm.variant``)."""
     if vehicle is not None and (params is not None or gains is not None):
         raise ApiError("vehicle: give either vehicle or params and gains, not both")
     if estimator not in ESTIMATORS:
         choices = ", ".join(ESTIMATORS)
         raise ApiError(f"estimator: unknown estimator {estimator!r} (choose one of {choices})")
     chosen = vehicle if vehicle is not None else load_vehicle(params, gains)
-    settings = SimSettings(wind_mps=wind, seed=seed, estimator=EstimatorSettings(EstimatorKind(estimator)))
-    flown = fly_plan(_plan_for(what, config), settings, autopilot=chosen.autopilot, params=chosen.params)
+    flown_variant = _variant(variant)
+    settings = SimSettings(
+        wind_mps=wind, seed=seed, estimator=EstimatorSettings(EstimatorKind(estimator)),
+        fsm=flown_variant.fsm_config(FsmConfig()),
+    )
+    plan = _plan_for(what, config, flown_variant)
+    flown = fly_plan(plan, settings, autopilot=chosen.autopilot, params=chosen.params)
     return Flight(flown)
 
 
@@ -169,10 +190,12 @@ def campaign(
     params: str | Path | None = None,
     gains: str | Path | None = None,
     examples: str | Path | None = None,
+    variant: str = "smoothflight",
 ):
     """Fly a §7 campaign and write metrics.csv, the figures and the reports into ``out``, as
     ``smoothflight campaign`` does; returns its ``CampaignOutcome`` (records, table, claims).
-    ``dask`` is a scheduler address (needs the ``smoothflight[dask]`` extra)."""
+    ``dask`` is a scheduler address (needs the ``smoothflight[dask]`` extra); ``variant`` as for
+    :func:`fly`."""
     from smoothflight.experiments.campaign import CampaignOptions, run_campaign
     from smoothflight.experiments.runner import DaskCluster, LocalPool, default_workers
     from smoothflight.experiments.scenarios import default_examples_dir, suite_by_name
@@ -195,5 +218,54 @@ def campaign(
         PlanOptions(ends=ends).ends,  # type: ignore[arg-type]  # PlanOptions takes a mode's name and refuses an unknown one
         estimator,
         load_vehicle(params, gains),
+        _variant(variant),
     )
     return run_campaign(options)
+
+
+def montecarlo(
+    mission: str | Path,
+    runs: int,
+    out: str | Path = "montecarlo",
+    configs: tuple[str, ...] = ("sr",),
+    wind: float = 1.0,
+    turbulence: str | None = None,
+    vary: tuple[str, ...] = (),
+    seed0: int = 0,
+    workers: int | None = None,
+    dask: str | None = None,
+    estimator: str = "none",
+    keep_logs: int = 0,
+):
+    """Fly a Monte Carlo study of the mission file ``mission`` and write runs.csv and the summaries
+    into ``out``, as ``smoothflight montecarlo`` does; returns its ``McOutcome`` (every run's
+    figures, the worst runs and their replay commands). ``turbulence`` is light, moderate or
+    severe; ``vary`` holds ``NAME=DIST`` items (``"mass=normal(0,0.05)"``)."""
+    import sys
+
+    from smoothflight.experiments.draws import check_items, parse_vary
+    from smoothflight.experiments.montecarlo import MonteCarloOptions, run_montecarlo
+    from smoothflight.experiments.runner import DaskCluster, LocalPool, default_workers
+    from smoothflight.sim.faults import TURBULENCE_LEVELS, Faults, Turbulence
+
+    if dask is not None and workers is not None:
+        raise ApiError("workers: not used with dask (the cluster decides its workers)")
+    if workers is not None and workers < 1:
+        raise ApiError(f"workers: must be at least 1, got {workers}")
+    if estimator not in ESTIMATORS:
+        raise ApiError(f"estimator: unknown estimator {estimator!r} (choose one of {', '.join(ESTIMATORS)})")
+    if turbulence is not None and turbulence not in TURBULENCE_LEVELS:
+        levels = ", ".join(TURBULENCE_LEVELS)
+        raise ApiError(f"turbulence: unknown level {turbulence!r} (choose one of {levels})")
+    for name in configs:
+        configuration(name)
+    items = tuple(parse_vary(text) for text in vary)
+    check_items(items)
+    faults = Faults(turbulence=Turbulence(TURBULENCE_LEVELS[turbulence]) if turbulence is not None else None)
+    flags = ("--turbulence", turbulence) if turbulence is not None else ()
+    backend = DaskCluster(dask) if dask is not None else LocalPool(workers or default_workers())
+    options = MonteCarloOptions(
+        _mission(mission), str(mission), runs, Path(out), backend, tuple(configs), wind, faults, flags, items,
+        seed0, estimator, keep_logs=keep_logs,
+    )
+    return run_montecarlo(options, sys.stderr)

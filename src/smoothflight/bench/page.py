@@ -69,6 +69,10 @@ FIGURES = (
     Figure("ekf_step_us_median", "EKF step per IMU sample, median", "estimation"),
     Figure("ekf_step_us_p99", "the same, 99th percentile", "estimation"),
     Figure("sensors_sense_us_median", "the sensor suite's readings per IMU sample, median", "estimation"),
+    Figure("serve_rtf", "serve at --speedup max on complex.yaml (sr), no client, simulated s per wall s",
+           "link"),
+    Figure("serve_fly_rtf", "fly on the same mission in the same run", "link"),
+    Figure("serve_rtf_share", "serve's real-time factor as a share of fly's", "link", (">=", 0.5)),
     Figure("campaign_workers", "local worker processes of the campaign figures", "campaign"),
     Figure("campaign_quick_s", "quick suite from an empty result cache, wall", "campaign"),
     Figure("campaign_paper_s", "paper suite from an empty result cache, wall (figures and report included)",
@@ -76,6 +80,12 @@ FIGURES = (
     Figure("campaign_paper_flights", "flights of the paper suite", "campaign"),
     Figure("campaign_paper_simulated_s", "simulated seconds of the paper suite", "campaign"),
     Figure("campaign_paper_rtf", "the paper suite's simulated s per wall s", "campaign"),
+    Figure("montecarlo_workers", "local worker processes of the Monte Carlo figures", "montecarlo"),
+    Figure("montecarlo_runs", "runs of square-30 sr under moderate turbulence", "montecarlo"),
+    Figure("montecarlo_runs_per_s", "the study's runs per wall s (start-up, runs.csv and summary included)",
+           "montecarlo", (">=", 15.0)),
+    Figure("montecarlo_rtf", "the study's simulated s per wall s, both workers", "montecarlo"),
+    Figure("montecarlo_cpu_s_per_run", "CPU s of the study (workers included) per run", "montecarlo"),
 )
 
 COMPARISONS = (

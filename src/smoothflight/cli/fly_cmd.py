@@ -26,14 +26,13 @@ from smoothflight.cli.smoothing_args import (
     DEFAULTS,
     add_render_argument,
     add_smoothing_arguments,
+    fsm_config_from_args,
     options_from_args,
-    render_mode_from_args,
 )
 from smoothflight.cli.values import bounded_float, whole_number
 from smoothflight.cli.vehicle_args import add_vehicle_arguments, vehicle_from_args
 from smoothflight.errors import MissionError, UnknownNameError, UsageError
 from smoothflight.formats.geojson import write_geojson
-from smoothflight.fsm import FsmConfig
 from smoothflight.sensors import load_sensor_params
 from smoothflight.sim.configurations import CONFIGURATIONS, configuration
 from smoothflight.sim.describe import estimator_text, fault_notes, outcome, touchdown_text, wind_text
@@ -87,6 +86,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--log", metavar="FILE", help="write the flight log (.csv, or compressed .npz)")
     parser.add_argument(
         "--plot", metavar="FILE.png", help="plot path, altitude, speeds, attitude, inputs, states"
+    )
+    parser.add_argument(
+        "--view", metavar="FILE.html",
+        help="write the interactive page of the flight (as smoothflight view draws a log)",
     )
     parser.add_argument(
         "--geojson",
@@ -168,14 +171,15 @@ def run(args: argparse.Namespace) -> int:
     options = plan_options(args)
     _output_path("--log", args.log, LOG_SUFFIXES)
     fmt = plot_format(args.plot) if args.plot else ""
-    for output in (args.log, args.plot, args.geojson):
+    _output_path("--view", args.view, (".html",))
+    for output in (args.log, args.plot, args.geojson, args.view):
         if output:
             require_folder(output)
     settings = SimSettings(
         wind_mps=parse_wind(args.wind),
         seed=parse_seed(args.seed),
         manual=parse_manual(args.manual),
-        fsm=FsmConfig(render=render_mode_from_args(args)),
+        fsm=fsm_config_from_args(args),
         estimator=parse_estimator(args),
         faults=faults_from_args(args),
     )
@@ -196,6 +200,13 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         waypoints = np.array([w.position for w in mission.waypoints])
         atomic_save(args.plot, lambda handle: write_flight_plot(flight.log, handle, fmt, waypoints))
+    if args.view:
+        # plotly is imported only when a page is asked for: it would slow every other flight's start.
+        from smoothflight.view.page import mission_marks, write_page
+        from smoothflight.view.track import track_from_log
+
+        track = track_from_log(flight.log, f"{mission.name} {flight.log.meta['configuration']}", mission)
+        write_page(args.view, [track], mission_marks([track]))
     result = summary(flight)
     if args.json:
         print(json.dumps(result, indent=2))
@@ -223,6 +234,10 @@ def summary(flight: Flight) -> dict:
         "outcome": ended.kind,
         "why": ended.why,
         "configuration": meta["configuration"],
+        "variant": meta["variant"],
+        "heading": meta["heading"],
+        "takeoff": meta["takeoff"],
+        "render": meta["render"],
         "seed": meta["seed"],
         "wind_model": meta["wind_model"],
         "wind_mps": meta["wind_mps"],

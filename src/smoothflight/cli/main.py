@@ -16,12 +16,16 @@ COMMANDS = {
     "trim": "trim the X-Cell model in hover and level flight",
     "fly": "fly a mission on the X-Cell model in closed loop",
     "campaign": "reproduce §7: scenarios × configurations × wind seeds",
+    "montecarlo": "fly one mission many times with drawn winds and parameters",
     "convert": "convert a mission between YAML, JSON, CSV, .plan and WPL",
     "bench": "measure planning, FSM, plant and closed-loop speed",
     "check": "fly every example mission under every configuration and check each flight",
     "faults": "fly the fault table: every fault class and intensity on short missions",
     "design": "design the autopilot gains for a vehicle parameter file",
     "examples": "list the example missions, or copy them out to edit",
+    "serve": "run the helicopter as a live MAVLink vehicle for ground stations and scripts",
+    "table1": "the paper's Table 1: the 360-point circle's length by Gauss-Legendre, quad and 2πr",
+    "view": "draw flight and telemetry logs as one interactive page",
     "offboard": "fly a mission on a PX4 or ArduPilot autopilot as its companion computer",
 }
 """Sub-commands in the order ``--help`` shows them; each is ``smoothflight.cli.<name>_cmd``."""

@@ -3,7 +3,8 @@
 It builds the configuration's plan of the scenario's mission, flies it in the paper's wind (1 m/s
 turning at random, seeded by the run's seed; ``sim.loop``), and returns Eq. 7's E per state and the
 control effort of ``sim.metrics``, the mean waypoint miss, the flight time and whether the mission
-completed; for the seed the figures draw, a trace decimated to ``TRACE_EVERY`` ticks. No I/O: the
+completed; for the seed the figures draw, a trace and the viewer's track (its header's figures from
+the whole flight) decimated to ``TRACE_EVERY`` ticks. No I/O: the
 runner caches what it returns.
 """
 
@@ -17,6 +18,8 @@ import numpy as np
 from smoothflight.errors import SmoothflightError
 from smoothflight.experiments.record import RunRecord, Trace
 from smoothflight.experiments.scenarios import RunKey, Scenario
+from smoothflight.fsm.config import FsmConfig
+from smoothflight.fsm.variant import Variant
 from smoothflight.mission import V_EPSILON, Mission
 from smoothflight.sim.configurations import configuration
 from smoothflight.sim.estimator import EstimatorKind, EstimatorSettings
@@ -32,6 +35,7 @@ from smoothflight.sim.metrics import (
 from smoothflight.sim.vehicle import Vehicle
 from smoothflight.trajectory.build import build_plan
 from smoothflight.trajectory.plan import DEFAULT_ENDS, EndTangents
+from smoothflight.view.track import decimated, track_from_log
 
 PAPER_WIND_MPS = 1.0
 """§7: "a wind perturbation of 1 m/s in a randomly changing direction"."""
@@ -54,6 +58,8 @@ class RunSpec:
     estimator: str = EstimatorKind.NONE.value
     vehicle: Vehicle = field(default_factory=Vehicle)
     """The plant's parameters and the autopilot flown (default: the packaged X-Cell)."""
+    variant: Variant = field(default_factory=Variant)
+    """The heading, takeoff and rendering flown (``fsm.variant``; default smoothflight's)."""
 
     @property
     def key(self) -> RunKey:
@@ -94,9 +100,12 @@ def flight_trace(log: FlightLog) -> Trace:
 
 def fly_spec(spec: RunSpec):
     """The simulator's Flight of ``spec`` (for the runner and for tests that keep the whole log)."""
-    plan = build_plan(spec.scenario.mission, configuration(spec.config).options(spec.ends))
+    options = spec.variant.plan_options(configuration(spec.config).options(spec.ends))
+    plan = build_plan(spec.scenario.mission, options)
     estimator = EstimatorSettings(EstimatorKind(spec.estimator))
-    settings = SimSettings(wind_mps=PAPER_WIND_MPS, seed=spec.seed, estimator=estimator)
+    settings = SimSettings(
+        wind_mps=PAPER_WIND_MPS, seed=spec.seed, estimator=estimator, fsm=spec.variant.fsm_config(FsmConfig())
+    )
     return fly(plan, settings, autopilot=spec.vehicle.autopilot, params=spec.vehicle.params)
 
 
@@ -123,4 +132,5 @@ def run_one(spec: RunSpec) -> RunRecord:
         values["est_att_rms"] = estimated.attitude_rms_rad
         values["nees_mean"] = estimated.nees_mean
     trace = flight_trace(flight.log) if spec.with_trace else None
-    return RunRecord(spec.key, values, trace, time.perf_counter() - start)
+    view = decimated(track_from_log(flight.log, spec.config), TRACE_EVERY) if spec.with_trace else None
+    return RunRecord(spec.key, values, trace, time.perf_counter() - start, view)

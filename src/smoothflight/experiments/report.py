@@ -9,7 +9,7 @@ from collections.abc import Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
-from smoothflight.experiments import figures
+from smoothflight.experiments import figures, interactive
 from smoothflight.experiments.claims import ClaimResult, Verdict
 from smoothflight.experiments.document import Block, Bullets, Heading, Image, Paragraph, Table
 from smoothflight.experiments.quantities import (
@@ -47,6 +47,8 @@ class RunInfo:
     wall_s: float
     cached: int
     estimator: str = "none"
+    variant: str = "smoothflight"
+    """``fsm.variant``'s name of the heading, takeoff and rendering flown."""
 
 
 def format_value(quantity: str, mean: float, spread: float, seeds: int) -> str:
@@ -126,12 +128,23 @@ def _traces(records: Mapping[RunKey, RunRecord], scenario: str, configs: Sequenc
 
 @dataclass(frozen=True)
 class Drawing:
-    """A figure still to draw: ``figures.<function>(*args)``, saved as ``name`` with ``caption``."""
+    """A figure still to draw: ``figures.<function>(*args)``, saved as ``name`` with ``caption``;
+    its interactive plot is ``interactive.<PLOTS[function]>(*args, *plot_args)``."""
 
     name: str
     function: str
     args: tuple
     caption: str
+    plot_args: tuple = ()
+
+
+PLOTS = {
+    "error_figure": "error_plot",
+    "effort_figure": "effort_plot",
+    "path_figure": "path_plot",
+    "schedule_figure": "schedule_plot",
+}
+"""Each PNG figure's interactive counterpart in ``experiments.interactive``."""
 
 
 def _png(drawing: Drawing) -> bytes:
@@ -212,6 +225,7 @@ def family_blocks(
                         "path_figure",
                         (scenarios[s].mission, traces, title),
                         f"Like {PATH_FIGURES[s]}: {title} (nn and ss)",
+                        (s, trace_seed),
                     )
                 )
         traces = _traces(records, SCHEDULE_SCENARIO, SCHEDULE_CONFIGS, trace_seed)
@@ -223,6 +237,7 @@ def family_blocks(
                     "schedule_figure",
                     (traces, title),
                     f"Like Fig. 13: {title} (sr and ss)",
+                    (SCHEDULE_SCENARIO, trace_seed),
                 )
             )
     return blocks
@@ -238,7 +253,7 @@ def summary_blocks(info: RunInfo, table: MetricTable, records: Mapping[RunKey, R
         f"{flown:.0f} simulated seconds.",
         "Wind: 1 m/s in a randomly turning direction (plant.wind.TurningWind), seeded by the run's seed; "
         "the seeds are common to every configuration, so configurations are compared on the same winds.",
-        f"Spline end tangents: {info.ends}. "
+        f"Spline end tangents: {info.ends}. Variant: {info.variant}. "
         + (
             "Estimation off (true state), as §7.1."
             if info.estimator == "none"
@@ -256,6 +271,16 @@ def summary_blocks(info: RunInfo, table: MetricTable, records: Mapping[RunKey, R
     return [Heading(1, "smoothflight campaign: §7 reproduced"), Bullets(tuple(lines))]
 
 
+def interactive_plots(blocks: Sequence[Block | Drawing]) -> dict[str, str]:
+    """The interactive plot of every Drawing in ``blocks``, as HTML, by the Drawing's name."""
+    drawings = [b for b in blocks if isinstance(b, Drawing)]
+    plots = {}
+    for k, d in enumerate(drawings):
+        plot = getattr(interactive, PLOTS[d.function])(*d.args, *d.plot_args)
+        plots[d.name] = interactive.plot_div(plot, f"plot-{k}")
+    return plots
+
+
 def build_report(
     info: RunInfo,
     table: MetricTable,
@@ -264,10 +289,10 @@ def build_report(
     scenarios: Mapping[str, Scenario],
     trace_seed: int = 0,
     workers: int = 1,
-) -> list[Block]:
-    """The whole report; its figures drawn on ``workers`` local processes."""
-    return (
-        summary_blocks(info, table, records)
-        + claim_blocks(results)
-        + drawn(family_blocks(table, records, scenarios, trace_seed), workers)
-    )
+    plots: bool = False,
+) -> tuple[list[Block], dict[str, str]]:
+    """The whole report, its figures drawn on ``workers`` local processes, and with ``plots`` their
+    interactive plots (by figure name; none without)."""
+    family = family_blocks(table, records, scenarios, trace_seed)
+    blocks = summary_blocks(info, table, records) + claim_blocks(results) + drawn(family, workers)
+    return blocks, interactive_plots(family) if plots else {}

@@ -14,7 +14,7 @@ import os
 from collections.abc import Callable, Generator, Iterable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
-from typing import TextIO
+from typing import TextIO, TypeVar
 
 from smoothflight.errors import SmoothflightError, UsageError
 from smoothflight.experiments.cache import RunCache, code_fingerprint, run_fingerprint
@@ -22,11 +22,16 @@ from smoothflight.experiments.flight import RunSpec
 from smoothflight.experiments.progress import Progress
 from smoothflight.experiments.record import RunRecord
 from smoothflight.experiments.scenarios import RunKey, Scenario
+from smoothflight.fsm.variant import Variant
 from smoothflight.sim.vehicle import Vehicle
 from smoothflight.trajectory.build import build_plan
 from smoothflight.trajectory.plan import DEFAULT_ENDS, EndTangents
 
 RunFunction = Callable[[RunSpec], RunRecord]
+Job = TypeVar("Job")
+Result = TypeVar("Result")
+"""A backend flies any picklable job with any picklable function (a campaign's RunSpec, a Monte
+Carlo study's McJob)."""
 
 
 class CampaignError(SmoothflightError):
@@ -39,7 +44,7 @@ class LocalPool:
 
     workers: int
 
-    def run(self, run_fn: RunFunction, jobs: list[RunSpec]) -> Generator[RunRecord, None, None]:
+    def run(self, run_fn: Callable[[Job], Result], jobs: list[Job]) -> Generator[Result, None, None]:
         if self.workers == 1:
             for job in jobs:
                 yield run_fn(job)
@@ -63,7 +68,7 @@ class DaskCluster:
     address: str
     connect_timeout_s: float = 10.0
 
-    def run(self, run_fn: RunFunction, jobs: list[RunSpec]) -> Generator[RunRecord, None, None]:
+    def run(self, run_fn: Callable[[Job], Result], jobs: list[Job]) -> Generator[Result, None, None]:
         try:
             from distributed import Client, as_completed
         except ImportError:
@@ -104,11 +109,12 @@ def run_all(
     trace_seed: int = 0,
     estimator: str = "none",
     vehicle: Vehicle | None = None,
+    variant: Variant | None = None,
 ) -> tuple[dict[RunKey, RunRecord], int]:
     """Every run of ``keys`` and how many came from the cache: a run is read back where its
     fingerprint matches, else flown on ``backend`` and cached. Runs with seed ``trace_seed``
-    keep a trace for the figures; every run flies ``vehicle`` on ``estimator`` (RunSpec). The longest missions
-    are sent first, so no long flight is left running alone at the end."""
+    keep a trace for the figures; every run flies ``vehicle`` on ``estimator`` in ``variant``
+    (RunSpec). The longest missions are sent first, so no long flight is left running alone at the end."""
     code = code_fingerprint()
     records: dict[RunKey, RunRecord] = {}
     todo: list[RunSpec] = []
@@ -116,7 +122,7 @@ def run_all(
     for key in keys:
         spec = RunSpec(
             scenarios[key.scenario], key.config, key.seed, ends, key.seed == trace_seed, estimator,
-            vehicle or Vehicle(),
+            vehicle or Vehicle(), variant or Variant(),
         )
         fingerprint = run_fingerprint(spec, code)
         cached = cache.load(key, fingerprint)

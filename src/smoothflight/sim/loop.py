@@ -32,6 +32,8 @@ a non-finite state, the vehicle outside the :class:`Envelope`, or the time limit
 
 One tick is :meth:`Simulation.step`, so a caller can pace the ticks or stop between them;
 :func:`fly` is the simulation's set-up, its ticks to the end, and :meth:`Simulation.finish`.
+:meth:`Simulation.run` flies the ticks in which nothing but arithmetic happens many at a time in
+one compiled call (sim/ordinary.py, the same arithmetic) and the others by ``step``.
 """
 
 from __future__ import annotations
@@ -45,13 +47,15 @@ from enum import StrEnum
 
 import numpy as np
 
+from smoothflight.angles import wrap_pi
 from smoothflight.control.autopilot import AutopilotConfig, AutopilotState, begin_tick, end_tick
 from smoothflight.control.gains import load_config
 from smoothflight.control.manual import StickLog, Sticks, pilot_sticks
 from smoothflight.errors import SmoothflightError
-from smoothflight.fsm import Event, FsmConfig, Mode, Outputs, VehicleReport, initial_state
+from smoothflight.fsm import Event, FsmConfig, FsmState, Mode, Outputs, VehicleReport, initial_state
 from smoothflight.fsm import step as fsm_step
 from smoothflight.fsm.rejoin import rejoin_time_bound_s
+from smoothflight.fsm.variant import variant_of
 from smoothflight.native import entry
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
@@ -65,6 +69,7 @@ from smoothflight.sim.estimator import EstimatorSettings, start_estimator
 from smoothflight.sim.health import HealthLimits, HealthState, health_step
 from smoothflight.sim.log import WIND_START, FlightLog, empty_table
 from smoothflight.sim.metrics import REFERENCE_OFFSET_KEY
+from smoothflight.sim.ordinary import OrdinaryRun
 from smoothflight.sim.tick import (
     ATTITUDE,
     DISTANCE,
@@ -312,6 +317,9 @@ def _meta(plan: Plan, settings: SimSettings, offset: float, limit: float) -> dic
         "ends": options.ends.value,
         "speed": options.speed.value,
         "render": settings.fsm.render.value,
+        "heading": settings.fsm.heading.value,
+        "takeoff": options.takeoff.value,
+        "variant": variant_of(options, settings.fsm).name,
         "wind_model": "turning",
         "wind_mps": settings.wind_mps,
         "seed": settings.seed,
@@ -375,6 +383,7 @@ class Simulation:
         "_limit",
         "_n",
         "_offset",
+        "_ordinary",
         "_out",
         "_pilot",
         "_plan",
@@ -392,7 +401,11 @@ class Simulation:
         "_wind",
         "control_us",
         "detail",
+        "external",
         "k",
+        "launch",
+        "open_ended",
+        "sticks",
         "ts",
         "x",
     )
@@ -472,6 +485,27 @@ class Simulation:
         self._reset = False
         self._n = 0
         self.k = 0
+        # The ordinary ticks flown in one compiled call (sim/ordinary.py) where no Python runs inside
+        # a tick: no estimator, no sensor or actuator fault, not timed.
+        self._ordinary = (
+            OrdinaryRun(
+                self._fsm.machine, config, settings.health, self._health_state, m_a_at, offset,
+                float(p[prm.OMEGA_NOM]), min(rows - 1, k_lost),
+                (self._table, self._reference, self._run, self.x, self._controls, self._wind, p),
+            )
+            if fused and self._estimator is None and sensor_errors is None else None
+        )
+        # Hooks for a caller that commands the vehicle between ticks (sim/live.py); their defaults
+        # leave the tick as it is.
+        self.launch = True
+        """The runup gate: Runup takes off only while it is open."""
+        self.external: Outputs | None = None
+        """A reference supplied from outside for the next tick: the autopilot flies it (m_a = 1)
+        while the FSM, told m_a = 0, follows the vehicle in Pilot_assist (rejoin as after it)."""
+        self.sticks: Sticks | None = None
+        """The pilot's sticks δ_man from outside: m_a = 0 while they are set."""
+        self.open_ended = False
+        """End reached in the air does not end the run (the caller holds the vehicle there)."""
 
     @property
     def time_s(self) -> float:
@@ -507,6 +541,91 @@ class Simulation:
         metadata the metrics need."""
         return FlightLog(self._table[:self.k], {REFERENCE_OFFSET_KEY: self._offset})
 
+    # What a caller that commands the vehicle between ticks uses (sim/live.py), beside the hooks
+    # ``launch``, ``external``, ``sticks`` and ``open_ended``.
+
+    @property
+    def fsm(self) -> FsmState:
+        """The FSM's state after the last tick."""
+        return self._fsm
+
+    def replace_fsm(self, state: FsmState) -> None:
+        """Go on from ``state`` (its k the next tick's, its events the log so far): a new plan, or
+        a δ_ext of the caller's, takes effect at the next tick; Δ is ``state``'s outputs."""
+        self._fsm, self._out = state, state.outputs
+        self._ordinary = None  # the compiled run was built for the machine it replaces
+
+    @property
+    def applied(self) -> Sticks:
+        """The sticks δ the last tick applied."""
+        return self._ap.applied()
+
+    @property
+    def safe_landing(self) -> str:
+        """Why a safe landing (hold, then land) is commanded; "" when none is."""
+        return self._safe_landing
+
+    def command_landing(self, reason: str) -> None:
+        """Command the FSM's safe landing (hold, then land where the vehicle is) with ``reason``,
+        as the health monitor does; "" withdraws a commanded one and the monitor watches again."""
+        self._safe_landing = reason
+        self._safe_landing_t = self.k * self.ts if reason else math.nan
+
+    @property
+    def estimate(self) -> np.ndarray | None:
+        """x̂ of the last tick flown (``plant.state`` order); None without an estimator or before
+        the filter has started."""
+        if self._estimator is None or self.k == 0:
+            return None
+        row = self._estimator.table[self.k - 1, :st.N_STATE]
+        return None if math.isnan(row[st.X]) else row.copy()
+
+    def place(self, x_m: float, y_m: float, psi_rad: float, fuel_kg: float) -> None:
+        """Before the first tick: the vehicle rests at (x, y) with heading ψ and ``fuel_kg`` on
+        board, and the FSM starts from there (its takeoff climbs from there, fsm/rejoin.py)."""
+        if self.k != 0:
+            raise SimError("place: the vehicle is placed before its first tick")
+        # The state is still the rest state the set-up made: only where it rests changes.
+        self.x[st.X], self.x[st.Y], self.x[st.PSI], self.x[st.FUEL] = x_m, y_m, psi_rad, fuel_kg
+        fsm = self._fsm
+        moved = (x_m, y_m) != (fsm.x, fsm.y)
+        self.replace_fsm(fsm._replace(x=x_m, y=y_m, psi=wrap_pi(psi_rad), rejoin=fsm.rejoin or moved))
+
+    @property
+    def rows(self) -> int:
+        """Ticks the log table has room for; the run stops at the last one (the time limit)."""
+        return len(self._table)
+
+    def grow(self, rows: int) -> None:
+        """Room for ``rows`` ticks in all: the log table, the wind and the fault series lengthened.
+        Each series is drawn afresh from the same seed for the longer time, so its first rows are
+        the ones flown so far, bit for bit; the time limit moves to the new last tick."""
+        arrays = list(self._arrays)
+        old = len(self._table)
+        if rows <= old:
+            return
+        settings, ts = self._settings, self.ts
+        limit = (rows - 1) * ts
+        wind = wind_series(TurningWind(speed_mps=settings.wind_mps), limit, ts, settings.seed).ned_mps[:rows]
+        gusts = flt.disturbance(settings.faults, rows, ts, settings.seed)
+        if gusts is not None:
+            wind = wind + gusts
+        self._wind = np.ascontiguousarray(wind, dtype=np.float64)
+        table = np.concatenate([self._table, empty_table(rows - old)])
+        self._table = table
+        if self._estimator is not None:
+            estimate = self._estimator.table
+            more = np.full((rows - old, estimate.shape[1]), np.nan)
+            self._estimator.table = np.concatenate([estimate, more])
+        arrays[5], arrays[10], arrays[23] = table, self._wind, rows
+        arrays[14] = flt.sensing(settings.faults, rows, settings.seed, ts)
+        arrays[15] = manual_switch(settings, rows, ts).tolist()
+        if settings.faults.power_loss is None:
+            arrays[18] = rows  # the tick from which the plant runs without power: never
+        self._arrays = tuple(arrays)
+        self._limit = limit
+        self._ordinary = None  # the compiled run holds the arrays this replaced
+
     def _stop(self, end: EndReason, detail: str, n: int) -> None:
         self._end, self.detail, self._n = end, detail, n
 
@@ -518,6 +637,9 @@ class Simulation:
          config, health_state, estimator, sensor_errors, m_a_at, p, p_lost, k_lost, fused, offset, omega_nom,
          health, rows, x, ap, ts) = self._arrays
         k, out, flags = self.k, self._out, self._flags
+        external = self.external
+        if external is not None:
+            out = external
         xs = x.tolist()
         if flags & NOT_FINITE:
             bad = [st.STATE_NAMES[j] for j, value in enumerate(xs) if not math.isfinite(value)]
@@ -538,6 +660,8 @@ class Simulation:
             self._sticks_man = pilot_sticks(self._pilot, k * ts)
         elif self._sticks_man is None:
             self._sticks_man = ap.applied()  # the pilot takes over holding the sticks where they were
+        if self.sticks is not None:
+            m_a, self._sticks_man = 0, self.sticks
         timing = self.control_us
         if timing is not None:
             c0 = time.thread_time_ns()
@@ -573,7 +697,9 @@ class Simulation:
             flags = _record_and_advance(table, reference, run, ap_out, x, controls, wind, plant_params)
         self._flags = flags
         self.k = k + 1
-        if m0 == END_MODE and out.vx == 0.0 and out.vy == 0.0 and vz_fsm == 0.0:
+        if m0 == END_MODE and out.vx == 0.0 and out.vy == 0.0 and vz_fsm == 0.0 and (
+            not self.open_ended or contact == 1
+        ):
             self._stop(EndReason.END, f"End reached at t = {k * ts:.2f} s", k + 1)
             return False
         if flags & OUTSIDE_ENVELOPE:
@@ -588,9 +714,9 @@ class Simulation:
             if safe_landing:
                 self._safe_landing_t = k * ts
         report = _new(VehicleReport, (
-            m_a, xc[_X], xc[_Y], xc[_Z] + offset, ap.v_n, ap.v_e, ap.v_d, xc[_PSI],
+            m_a if external is None else 0, xc[_X], xc[_Y], xc[_Z] + offset, ap.v_n, ap.v_e, ap.v_d, xc[_PSI],
             xc[_OMEGA] / omega_nom, contact == 1, height_agl, safe_landing,
-            health_state.cannot_hold,
+            health_state.cannot_hold, self.launch,
         ))
         if timing is not None:
             c2 = time.thread_time_ns()
@@ -611,10 +737,34 @@ class Simulation:
         return True
 
     def run(self) -> None:
-        """Step until the run ends."""
-        step = self.step
-        while step():
-            pass
+        """Step until the run ends: the ordinary ticks in compiled runs (sim/ordinary.py), each tick
+        that needs Python by :meth:`step`."""
+        step, ordinary = self.step, self._fly_ordinary
+        while True:
+            if self._ordinary is not None:
+                ordinary()
+            if not step():
+                return
+
+    def _fly_ordinary(self) -> None:
+        """The ticks from k up to the next one that needs Python, in one compiled call; the
+        simulation's state then as :meth:`step` would have left it."""
+        run, ap, health_state = self._ordinary, self._ap, self._health_state
+        assert run is not None  # run() calls this only with an ordinary run
+        if self._safe_landing or self._reset or health_state.stuck is not None or ap.psi_fsm is None:
+            return
+        if not self.launch or self.external is not None or self.sticks is not None or self.open_ended:
+            return  # a caller's hooks act in :meth:`step`
+        if self.k >= run.stop_k:
+            self._ordinary = None  # a fault's start or the time limit is reached: Python to the end
+            return
+        held = self._config.ground
+        if held is not self._held:
+            _HELD.pack_into(self._reference_buffer, _HELD_OFFSET, *held)
+            self._held = held
+        if run.fly(self.k, self._flags, self._contact, self._fsm, ap, health_state):
+            self.k, self._flags, self._contact, self._fsm, self._out = run.result(self._fsm, ap, health_state)
+            self._sticks_man = None
 
     def finish(self, pacing: Pacing | None = None) -> Flight:
         """The :class:`Flight` of the ticks flown, with ``pacing``'s figures when it was paced; a run
