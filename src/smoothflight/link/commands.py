@@ -150,6 +150,7 @@ class CommandHandler:
             FlightMode.TAKEOFF: v.takeoff,
             FlightMode.MANUAL: lambda: v.pilot(FlightMode.MANUAL),
             FlightMode.POSCTL: lambda: v.pilot(FlightMode.POSCTL),
+            FlightMode.OFFBOARD: v.offboard,
         }
         if mode is None or mode not in actions:
             return _denied(f"SET_MODE: no mode main {main:g} sub {sub:g} on this vehicle")

@@ -169,7 +169,7 @@ class Companion:
         self._outputs: Outputs = self._state.outputs
         self._ts = self.settings.fsm.ts_s
         self._period = 1.0 / self.settings.rate_hz
-        self._record = FlightRecord(plan, self._ts, "")
+        self._record = FlightRecord(plan, self.settings.fsm, "")
         self.lead = LeadEstimate(self._ts)
         self._ahead = 0
         """Ticks the FSM runs ahead of the autopilot's clock (``companion_lead``)."""

@@ -14,7 +14,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from smoothflight.fsm import Event, Outputs
+from smoothflight.fsm import Event, FsmConfig, Outputs
+from smoothflight.fsm.variant import variant_of
 from smoothflight.sim.log import INDEX, FlightLog, empty_table
 from smoothflight.sim.loop import EndReason, Flight, configuration_name
 from smoothflight.sim.metrics import REFERENCE_OFFSET_KEY
@@ -48,7 +49,7 @@ class FlightRecord:
     """Rows appended tick by tick, turned into a :class:`Flight` at the end."""
 
     plan: Plan
-    ts_s: float
+    fsm: FsmConfig
     flavour: str
     rows: list[np.ndarray] = field(default_factory=list)
 
@@ -92,11 +93,15 @@ class FlightRecord:
             "alpha": options.alpha,
             "ends": options.ends.value,
             "speed": options.speed.value,
+            "render": self.fsm.render.value,
+            "heading": self.fsm.heading.value,
+            "takeoff": options.takeoff.value,
+            "variant": variant_of(options, self.fsm).name,
             "autopilot": self.flavour,
             "wind_model": "external",
             "wind_mps": None,
             "seed": None,
-            "ts_s": self.ts_s,
+            "ts_s": self.fsm.ts_s,
             REFERENCE_OFFSET_KEY: 0.0,
             "predicted_time_s": self.plan.total_time_s,
             "end_reason": end.value,

@@ -45,6 +45,7 @@ _PACKED = {
     FlightMode.RTL: (MainMode.AUTO, AutoSub.RTL),
     FlightMode.MANUAL: (MainMode.MANUAL, 0),
     FlightMode.POSCTL: (MainMode.POSCTL, 0),
+    FlightMode.OFFBOARD: (MainMode.OFFBOARD, 0),
 }
 
 

@@ -38,13 +38,17 @@ from smoothflight.link.mission_protocol import HANDLED as MISSION_MESSAGES
 from smoothflight.link.mission_protocol import MissionProtocol
 from smoothflight.link.parameters import HANDLED as PARAMETER_MESSAGES
 from smoothflight.link.parameters import Parameters
+from smoothflight.link.setpoints import setpoint_from
 from smoothflight.link.statustext import StatusText
 from smoothflight.link.streams import DEFAULT_RATES_HZ, GPS_RAW_INT_HZ, Streams, Telemetry
 from smoothflight.mission import Home
-from smoothflight.sim.live import LandedState, LiveEvent, LiveVehicle
+from smoothflight.sim.live import FlightMode, LandedState, LiveEvent, LiveVehicle
 
-__all__ = ["STATUS_PERIOD_S", "Counts", "VehicleServer"]
+__all__ = ["SETPOINT_LOSS_WALL_S", "STATUS_PERIOD_S", "Counts", "VehicleServer"]
 
+SETPOINT_LOSS_WALL_S = 0.25
+"""Wall-clock seconds without a setpoint before OFFBOARD counts them lost (beside the simulated
+COM_OF_LOSS_T)."""
 STATUS_PERIOD_S = 1.0
 """Wall-clock seconds between two status lines (and two checks for silent clients)."""
 
@@ -109,6 +113,8 @@ class VehicleServer:
         self._tlog: list[bytes] | None = [] if tlog else None
         self._tlog_origin_us = int(time.time() * 1e6)
         self._flew = False
+        self._setpoint_refusals: set[str] = set()
+        self._setpoint_wall_s = -math.inf
         self._shown: tuple[bool, str, int] = (vehicle.armed, vehicle.flight_mode, vehicle.fsm_mode)
 
     # sending
@@ -145,6 +151,7 @@ class VehicleServer:
     def tick(self) -> None:
         """One T_s of the vehicle, its events and its streams."""
         vehicle = self.vehicle
+        self._watch_setpoints()
         vehicle.step()
         self.counts.ticks += 1
         self._flew = self._flew or vehicle.armed
@@ -199,6 +206,8 @@ class VehicleServer:
             self._command(link, msg)
         elif kind == "MANUAL_CONTROL":
             self._sticks(msg)
+        elif kind == "SET_POSITION_TARGET_LOCAL_NED":
+            self._setpoint(msg)
         elif kind in MISSION_MESSAGES:
             for reply in self.mission.handle(msg, self.vehicle.time_s):
                 self.send(reply, link)
@@ -221,6 +230,29 @@ class VehicleServer:
             reply = self.telemetry.build(msg_id)
             if reply is not None:
                 self.send(reply, link)
+
+    def _setpoint(self, msg: Any) -> None:
+        """A setpoint for OFFBOARD (link/setpoints.py); a refused one is told once per reason."""
+        setpoint = setpoint_from(msg, float(self.vehicle.attitude_rad[2]))
+        if isinstance(setpoint, str):
+            if setpoint not in self._setpoint_refusals:
+                self._setpoint_refusals.add(setpoint)
+                self.statustext(setpoint, m.MAV_SEVERITY_WARNING)
+            return
+        self.vehicle.setpoint(setpoint)
+        self._setpoint_wall_s = time.monotonic()
+
+    def _watch_setpoints(self) -> None:
+        """PX4's COM_OF_LOSS_T on the simulated clock, and not before SETPOINT_LOSS_WALL_S of wall
+        clock without one: a vehicle simulated 20 times faster than real time cannot ask a
+        companion on a shared machine to answer within a millisecond or two."""
+        v = self.vehicle
+        loss = v.offboard_loss_s
+        if loss is None or v.flight_mode is not FlightMode.OFFBOARD:
+            return
+        stalled = time.monotonic() - self._setpoint_wall_s > SETPOINT_LOSS_WALL_S
+        if stalled and v.setpoints.age_s(v.time_s) > loss:
+            v.setpoints_lost()
 
     def _sticks(self, msg: Any) -> None:
         def axis(value: int, neutral: float, low: float) -> float:

@@ -27,7 +27,7 @@ from smoothflight import __version__
 from smoothflight.formats.geodesy import to_geodetic
 from smoothflight.link.modes import custom_mode
 from smoothflight.mission import Home
-from smoothflight.sim.live import LiveVehicle
+from smoothflight.sim.live import FlightMode, LiveVehicle
 
 __all__ = [
     "DEFAULT_RATES_HZ",
@@ -206,6 +206,7 @@ class Telemetry:
             m.MAVLINK_MSG_ID_MISSION_CURRENT: mission_current,
             m.MAVLINK_MSG_ID_AUTOPILOT_VERSION: self.autopilot_version,
             m.MAVLINK_MSG_ID_GPS_RAW_INT: self.gps_raw_int,
+            m.MAVLINK_MSG_ID_POSITION_TARGET_LOCAL_NED: self.position_target_local_ned,
         }
         self._geodesy = LocalGeodesy(home)
         self._gps_geodesy = LocalGeodesy(home)
@@ -292,6 +293,23 @@ class Telemetry:
         throttle = max(0, min(100, round(50.0 * (collective + 1.0))))
         _, _, z = self._position()
         return m.MAVLink_vfr_hud_message(ground, ground, heading, throttle, self.home.alt_amsl_m - z, -vz)
+
+    def position_target_local_ned(self) -> Any | None:
+        """The setpoint OFFBOARD flies (as PX4 reports it, position, velocity and yaw), None
+        outside OFFBOARD or before any setpoint."""
+        v = self.vehicle
+        last = v.setpoints.last
+        if last is None or v.flight_mode is not FlightMode.OFFBOARD:
+            return None
+        r = last.reference
+        mask = (
+            m.POSITION_TARGET_TYPEMASK_AX_IGNORE | m.POSITION_TARGET_TYPEMASK_AY_IGNORE
+            | m.POSITION_TARGET_TYPEMASK_AZ_IGNORE | m.POSITION_TARGET_TYPEMASK_YAW_RATE_IGNORE
+        )
+        return m.MAVLink_position_target_local_ned_message(
+            self._ms(), m.MAV_FRAME_LOCAL_NED, mask, r.x, r.y, r.z, r.vx, r.vy, r.vz, 0.0, 0.0, 0.0,
+            r.psi, 0.0,
+        )
 
     def home_position(self) -> Any:
         lat, lon = self._home_e7

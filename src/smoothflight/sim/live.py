@@ -40,9 +40,10 @@ from smoothflight.sim.live_events import (
     transition_text,
 )
 from smoothflight.sim.live_fsm import hover_here, logged, on_plan, redirected, speeds_swapped
+from smoothflight.sim.live_offboard import OFFBOARD_LOSS_S, SETPOINT_FRESH_S, Setpoints, setpoint_mode
 from smoothflight.sim.live_plans import return_plan, speed_plan, takeoff_plan
 from smoothflight.sim.live_reference import Reference, brake_step, outputs, posctl_step
-from smoothflight.sim.live_view import Task, VehicleView
+from smoothflight.sim.live_view import ON_SKIDS_M, Task, VehicleView
 from smoothflight.sim.loop import EndReason, Flight, SimSettings, Simulation
 from smoothflight.trajectory.feasibility import flyable_plan
 from smoothflight.trajectory.plan import Plan, PlanOptions
@@ -59,6 +60,8 @@ LANDED_S = 2.0
 COM_DISARM_LAND). The FSM's own landings end in End and disarm at once."""
 MAX_TAKEOFF_ALT_M = 100.0
 """Highest takeoff or return altitude a command may ask for (m)."""
+LIFT_M = 0.05
+"""OFFBOARD on the launch pad lifts off once a setpoint is this far above the ground (m)."""
 
 
 class LiveVehicle(VehicleView):
@@ -87,6 +90,16 @@ class LiveVehicle(VehicleView):
         self._trim: Sticks | None = None
         self._landing = ""
         self._skid_ticks = 0
+        self.setpoints = Setpoints()
+        self.offboard_loss_s: float | None = OFFBOARD_LOSS_S
+        """PX4: no setpoint for this long (the link calls :meth:`setpoints_lost`) leaves OFFBOARD
+        for AUTO.LOITER. None (ArduPilot's GUIDED): the mode stays, holding the last position (its
+        velocity dropped after 3 s)."""
+        self.offboard_needs_stream = True
+        """PX4: OFFBOARD is entered only with a setpoint in the last second."""
+        self.setpoints_in_air_only = False
+        """ArduPilot: setpoints are flown only in the air, after its own NAV_TAKEOFF; others are dropped."""
+        self._offboard_airborne = False
         self.takeoff_alt_m = takeoff_alt_m
         self.return_alt_m = 10.0
         self.cruise_speed_mps = 5.0
@@ -180,6 +193,9 @@ class LiveVehicle(VehicleView):
         self._after_tick(sim)
 
     def _before_tick(self, sim: Simulation) -> None:
+        if self._offboard:
+            self._fly_setpoints(sim)
+            return
         pilot = self._pilot_mode
         if pilot is not None and (self._tick - self._stick_tick) * self.ts > STICK_TIMEOUT_S + 1e-9:
             self._notice(f"no stick input for {STICK_TIMEOUT_S:g} s: holding")
@@ -213,6 +229,7 @@ class LiveVehicle(VehicleView):
             self._end_flight(sim)
             return
         commanded = self._hold is not None or self._pilot_mode is not None
+        commanded = commanded or (self._offboard and self._offboard_airborne)
         self._skid_ticks = self._skid_ticks + 1 if commanded and self._on_skids() else 0
         if self._skid_ticks * self.ts >= LANDED_S - 1e-9:
             self._emit("landed", "landed")
@@ -289,6 +306,66 @@ class LiveVehicle(VehicleView):
         else:
             self._resume_at = waypoint
 
+    def setpoint(self, reference: Reference) -> None:
+        """A streamed setpoint (SET_POSITION_TARGET_LOCAL_NED, the mission's frame), flown while
+        OFFBOARD is on; ArduPilot drops one that comes before its own takeoff is done."""
+        if self.setpoints_in_air_only and not self._guided_in_air():
+            return
+        self.setpoints.take(self.time_s, reference)
+
+    def offboard(self) -> None:
+        """OFFBOARD (ArduPilot: GUIDED): fly the streamed setpoints (sim/live_offboard.py); PX4
+        enters it only with a setpoint in the last second."""
+        if self.lost:
+            raise Refused(f"the flight was lost: {self.lost}")
+        if self.offboard_needs_stream and self.setpoints.age_s(self.time_s) > SETPOINT_FRESH_S:
+            raise Refused(f"OFFBOARD: no setpoint in the last {SETPOINT_FRESH_S:g} s")
+        if self._offboard:
+            return
+        if self._sim is not None:
+            self._release()
+        self._offboard = True
+        self._offboard_airborne = not self._on_ground()
+
+    def setpoints_lost(self) -> None:
+        """PX4's COM_OF_LOSS_T: the stream stopped (the link decides, ``offboard_loss_s``), so
+        OFFBOARD is left for AUTO.LOITER where the vehicle is (on the ground: ready)."""
+        if not self._offboard:
+            return
+        self._offboard = False
+        if self._sim is not None:
+            self._sim.external = None
+            if not self._on_ground():
+                self._start_hold()
+        self._notice(f"OFFBOARD: no setpoint for {self.offboard_loss_s:g} s: AUTO.LOITER (COM_OF_LOSS_T)")
+
+    def _guided_in_air(self) -> bool:
+        """In GUIDED, in the air, its own takeoff done: where ArduPilot flies setpoints."""
+        flying = self._sim is not None and not self._on_ground()
+        return self._offboard and flying and self._task is not Task.TAKEOFF
+
+    def _fly_setpoints(self, sim: Simulation) -> None:
+        """One tick of OFFBOARD: the newest setpoint is the autopilot's reference. On the launch pad
+        it lifts off once the rotor is at speed and a setpoint is above the ground; ArduPilot's own
+        takeoff is flown first."""
+        t = self.time_s
+        reference = self.setpoints.reference(t)
+        if reference is None or (self._task is Task.TAKEOFF and sim.launch):
+            return  # ArduPilot's NAV_TAKEOFF is flown first
+        if self._on_launch_pad():
+            fsm = sim.fsm
+            ready = fsm.mode is Mode.RUNUP and abs(
+                self.rotor_speed_rad_s / self.rotor_speed_nominal_rad_s - 1.0
+            ) <= fsm.machine.config.rotor_tolerance
+            if self.setpoints_in_air_only or not ready or reference.z > -LIFT_M:
+                sim.external = None
+                return
+            self._task = Task.NONE  # the setpoints fly it, not the vehicle's own plan
+        self._hold = None
+        if -self.position_ned_m[2] > 2.0 * ON_SKIDS_M:
+            self._offboard_airborne = True
+        sim.external = outputs(reference, setpoint_mode(reference, not self._offboard_airborne))
+
     def arm(self) -> None:
         """Arm: the flight starts (Off → Ground → Runup) and waits at rotor speed for a start."""
         if self.lost:
@@ -334,6 +411,7 @@ class LiveVehicle(VehicleView):
         """Fly the mission: on the ground from its takeoff (arming first if needed); in the air
         from where the vehicle is, towards the current waypoint (resume after a hold)."""
         plan = self._need_plan()
+        self._offboard = False
         if self._sim is None:
             self.arm()
         sim = self._need_sim()
@@ -362,6 +440,8 @@ class LiveVehicle(VehicleView):
         alt = _altitude(self.takeoff_alt_m if alt_m is None else alt_m, "takeoff altitude")
         if self._sim is not None and not self._on_launch_pad():
             raise Refused("takeoff: already flying" if not self._on_ground() else "landed: disarm first")
+        # ArduPilot takes off in GUIDED and stays there; PX4's takeoff is a mode of its own.
+        self._offboard = self._offboard and self.setpoints_in_air_only
         if self._sim is None:
             self.arm()
         sim = self._need_sim()
@@ -372,6 +452,7 @@ class LiveVehicle(VehicleView):
     def land(self) -> None:
         """Hold, then descend where the vehicle is (the FSM's safe landing)."""
         sim = self._in_air("land")
+        self._offboard = False
         if sim.fsm.mode in (Mode.WP_LAND, Mode.DESCENT) and self._hold is None and self._pilot_mode is None:
             return
         self._release()
@@ -386,6 +467,7 @@ class LiveVehicle(VehicleView):
     def return_to_launch(self) -> None:
         """Up to ``return_alt_m`` if lower, to above home at ``cruise_speed_mps``, land there."""
         sim = self._in_air("return to launch")
+        self._offboard = False
         reference = sim.external or sim.reference
         try:
             plan = return_plan(
@@ -400,6 +482,7 @@ class LiveVehicle(VehicleView):
     def hold(self) -> None:
         """AUTO.LOITER: brake at the FSM's braking rate and hover where the reference stops."""
         self._in_air("hold")
+        self._offboard = False
         self._start_hold()
 
     def set_speed(self, v_mps: float) -> None:
@@ -429,6 +512,7 @@ class LiveVehicle(VehicleView):
         sim = self._in_air(str(mode))
         if sim.safe_landing and sim.safe_landing != self._landing:
             raise Refused(f"the health monitor is landing the vehicle: {sim.safe_landing}")
+        self._offboard = False
         start = self._hold
         self._release()
         self._stick_tick = self._tick

@@ -23,6 +23,8 @@ class FlightMode(StrEnum):
     RTL = "AUTO.RTL"
     MANUAL = "MANUAL"
     POSCTL = "POSCTL"
+    OFFBOARD = "OFFBOARD"
+    """Streamed setpoints flown (PX4 OFFBOARD; ArduPilot's GUIDED): sim/live_offboard.py."""
 
 
 class LandedState(IntEnum):

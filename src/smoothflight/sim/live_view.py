@@ -59,6 +59,8 @@ class VehicleView:
         self._plan: Plan | None = None
         self._current = 0
         self._hold: Reference | None = None
+        self._offboard = False
+        """OFFBOARD (GUIDED) is on: streamed setpoints are flown (sim/live_offboard.py)."""
         """The external reference of a hold or of POSCTL, None while the FSM's own is flown."""
         self._pilot_mode: FlightMode | None = None
         self.lost = ""
@@ -183,6 +185,8 @@ class VehicleView:
     @property
     def flight_mode(self) -> FlightMode:
         sim = self._sim
+        if self._offboard:
+            return FlightMode.OFFBOARD
         if sim is None:
             return FlightMode.READY
         if self._pilot_mode is not None:
