@@ -77,6 +77,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--sysid", default="1", metavar="N", help="MAVLink system id, 1 to 255; default 1")
     parser.add_argument(
+        "--flavour", default="px4", metavar="px4|ardupilot",
+        help="speak as PX4 (default) or as ArduPilot Copter (HEARTBEAT autopilot, mode numbers, GUIDED)",
+    )
+    parser.add_argument(
         "--signing-key", metavar="FILE",
         help="MAVLink 2 signing: FILE holds the 32-byte secret as 64 hex digits; unsigned or wrongly "
         "signed messages are dropped and counted, what the vehicle sends is signed",
@@ -165,6 +169,9 @@ def run(args: argparse.Namespace) -> int:
     from smoothflight.link.signing import load_signing_key
     from smoothflight.sim.live import LiveVehicle
 
+    if args.flavour not in ("px4", "ardupilot"):
+        raise UsageError(f"--flavour: unknown value {args.flavour!r} (choose one of px4, ardupilot)")
+    flavour = args.flavour
     urls = [parse_link(text) for text in (args.link or DEFAULT_LINKS)]
     speedup = parse_speedup(args.speedup)
     system_id = whole_number(args.sysid, "--sysid", 1)
@@ -207,6 +214,7 @@ def run(args: argparse.Namespace) -> int:
         server = VehicleServer(
             vehicle, links, home, system_id, speedup, autopilot.table.speed_schedules,
             notices=sys.stderr, status=None if args.quiet else sys.stderr, tlog=args.tlog is not None,
+            ardupilot=flavour == "ardupilot",
         )
         return _serve(server, args, max_time)
     finally:

@@ -22,7 +22,7 @@ from typing import Any
 
 from pymavlink.dialects.v20 import common as m
 
-from smoothflight.link.modes import flight_mode
+from smoothflight.link.modes import copter_flight_mode, flight_mode
 from smoothflight.link.streams import Streams, Telemetry
 from smoothflight.sim.live import FlightMode, LiveVehicle, Refused
 
@@ -82,7 +82,12 @@ def _message_id(value: float, command: str) -> int | str:
 class CommandHandler:
     """Runs commands on the vehicle; the streams and telemetry serve the message requests."""
 
-    def __init__(self, vehicle: LiveVehicle, streams: Streams, telemetry: Telemetry) -> None:
+    def __init__(
+        self, vehicle: LiveVehicle, streams: Streams, telemetry: Telemetry, ardupilot: bool = False
+    ) -> None:
+        self.ardupilot = ardupilot
+        """ArduPilot's meanings: DO_SET_MODE's param2 a Copter mode number, NAV_TAKEOFF's param7
+        the height above home."""
         self.vehicle = vehicle
         self.streams = streams
         self.telemetry = telemetry
@@ -130,7 +135,8 @@ class CommandHandler:
         if not math.isfinite(alt):
             return _denied(f"TAKEOFF: altitude must be finite, got {alt:g}")
         home_alt = self.telemetry.home.alt_amsl_m
-        height = alt if c.frame in _RELATIVE_FRAMES else alt - home_alt
+        relative = self.ardupilot or c.frame in _RELATIVE_FRAMES
+        height = alt if relative else alt - home_alt
         if height <= 0.0:
             return _denied(f"TAKEOFF: {alt:g} m AMSL is not above home ({home_alt:g} m)")
         return self._run(lambda: self.vehicle.takeoff(height))
@@ -140,7 +146,7 @@ class CommandHandler:
         finite = all(math.isfinite(p) for p in (base, main, sub))
         if not finite or not int(base) & m.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED:
             return _denied("SET_MODE: needs a PX4 custom mode (base mode with CUSTOM_MODE_ENABLED)")
-        mode = flight_mode(int(main), int(sub))
+        mode = copter_flight_mode(int(main)) if self.ardupilot else flight_mode(int(main), int(sub))
         v = self.vehicle
         actions: dict[FlightMode, Callable[[], None]] = {
             FlightMode.MISSION: v.start_mission,

@@ -10,7 +10,7 @@ from enum import IntEnum
 
 from smoothflight.sim.live import FlightMode
 
-__all__ = ["AutoSub", "MainMode", "custom_mode", "flight_mode"]
+__all__ = ["COPTER_MODES", "AutoSub", "MainMode", "copter_flight_mode", "custom_mode", "flight_mode"]
 
 
 class MainMode(IntEnum):
@@ -61,3 +61,29 @@ def flight_mode(main: int, sub: int) -> FlightMode | None:
         if m == main and (s == sub or m != MainMode.AUTO):
             return mode
     return None
+
+
+COPTER_MODES = {
+    FlightMode.READY: 0,
+    FlightMode.MANUAL: 0,
+    FlightMode.MISSION: 3,
+    FlightMode.TAKEOFF: 4,
+    FlightMode.OFFBOARD: 4,
+    FlightMode.LOITER: 5,
+    FlightMode.POSCTL: 5,
+    FlightMode.RTL: 6,
+    FlightMode.LAND: 9,
+}
+"""``serve --flavour ardupilot``: ArduPilot Copter's mode numbers (STABILIZE 0, AUTO 3, GUIDED 4,
+LOITER 5, RTL 6, LAND 9). Copter takes off in GUIDED and its LOITER is the pilot's position hold,
+so two of the vehicle's modes share a number each way."""
+
+_COPTER_COMMANDED = {
+    0: FlightMode.MANUAL, 3: FlightMode.MISSION, 4: FlightMode.OFFBOARD, 5: FlightMode.LOITER,
+    6: FlightMode.RTL, 9: FlightMode.LAND,
+}
+
+
+def copter_flight_mode(number: int) -> FlightMode | None:
+    """The mode a Copter DO_SET_MODE (param2) asks for, or None when the vehicle has no such mode."""
+    return _COPTER_COMMANDED.get(number)

@@ -92,8 +92,15 @@ class VehicleServer:
         notices: TextIO | None = None,
         status: TextIO | None = None,
         tlog: bool = False,
+        ardupilot: bool = False,
     ) -> None:
         self.vehicle = vehicle
+        if ardupilot:
+            # Copter's GUIDED: no stream needed to enter it, setpoints flown only once its own
+            # takeoff is done, and none lost: the last position is held.
+            vehicle.offboard_loss_s = None
+            vehicle.offboard_needs_stream = False
+            vehicle.setpoints_in_air_only = True
         self.links = links
         self.system_id = system_id
         self.speedup = speedup
@@ -103,12 +110,12 @@ class VehicleServer:
         self.texts = StatusText()
         self.mission = MissionProtocol(vehicle, home, system_id, statustext=self.texts)
         self.parameters = Parameters(vehicle, schedules or {}, system_id, statustext=self.texts)
-        self.telemetry = Telemetry(vehicle, home, system_id, self.mission.current)
+        self.telemetry = Telemetry(vehicle, home, system_id, self.mission.current, ardupilot)
         rates = dict(DEFAULT_RATES_HZ)
         if vehicle.estimate_ned_m is not None:
             rates[m.MAVLINK_MSG_ID_GPS_RAW_INT] = GPS_RAW_INT_HZ
         self.streams = Streams(rates)
-        self.commands = CommandHandler(vehicle, self.streams, self.telemetry)
+        self.commands = CommandHandler(vehicle, self.streams, self.telemetry, ardupilot)
         self.stopped = ""
         self._tlog: list[bytes] | None = [] if tlog else None
         self._tlog_origin_us = int(time.time() * 1e6)

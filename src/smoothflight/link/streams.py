@@ -25,7 +25,7 @@ from pymavlink.dialects.v20 import common as m
 
 from smoothflight import __version__
 from smoothflight.formats.geodesy import to_geodetic
-from smoothflight.link.modes import custom_mode
+from smoothflight.link.modes import COPTER_MODES, custom_mode
 from smoothflight.mission import Home
 from smoothflight.sim.live import FlightMode, LiveVehicle
 
@@ -186,9 +186,16 @@ class Telemetry:
     """Builds the vehicle's messages from its state now; ``build(msg_id)`` is None for an id it has not."""
 
     def __init__(
-        self, vehicle: LiveVehicle, home: Home, system_id: int, mission_current: Callable[[], Any]
+        self,
+        vehicle: LiveVehicle,
+        home: Home,
+        system_id: int,
+        mission_current: Callable[[], Any],
+        ardupilot: bool = False,
     ) -> None:
         self.vehicle = vehicle
+        self.ardupilot = ardupilot
+        """HEARTBEAT as ArduPilot Copter (autopilot ARDUPILOTMEGA, Copter mode numbers)."""
         self.home = home
         self.system_id = system_id
         self._builders: dict[int, Callable[[], Any]] = {
@@ -242,9 +249,11 @@ class Telemetry:
         v = self.vehicle
         base = m.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | (m.MAV_MODE_FLAG_SAFETY_ARMED if v.armed else 0)
         status = m.MAV_STATE_EMERGENCY if v.lost else m.MAV_STATE_ACTIVE if v.armed else m.MAV_STATE_STANDBY
-        return m.MAVLink_heartbeat_message(
-            m.MAV_TYPE_HELICOPTER, m.MAV_AUTOPILOT_PX4, base, custom_mode(v.flight_mode), status, 3
-        )
+        if self.ardupilot:
+            autopilot, mode = m.MAV_AUTOPILOT_ARDUPILOTMEGA, COPTER_MODES[v.flight_mode]
+        else:
+            autopilot, mode = m.MAV_AUTOPILOT_PX4, custom_mode(v.flight_mode)
+        return m.MAVLink_heartbeat_message(m.MAV_TYPE_HELICOPTER, autopilot, base, mode, status, 3)
 
     def sys_status(self) -> Any:
         present = 0
