@@ -232,9 +232,12 @@ class MissionProtocol:
         sysid: int = 1,
         compid: int = mavlink2.MAV_COMP_ID_AUTOPILOT1,
         statustext: StatusText | None = None,
+        home_item: bool = False,
     ) -> None:
         self.vehicle = vehicle
         self.home = home
+        self.home_item = home_item
+        """ArduPilot's numbering: item 0 is home (kept as sent, not flown), the mission from 1."""
         self.sysid = sysid
         self.compid = compid
         self._text = statustext or StatusText()
@@ -369,8 +372,9 @@ class MissionProtocol:
         self, items: tuple[StoredItem, ...], partner: tuple[int, int]
     ) -> list[mavlink2.MAVLink_message]:
         """Translate, validate, plan and hand over the uploaded list, or refuse it."""
+        first = 1 if self.home_item and items else 0
         try:
-            imported = _translate(items, self.home, self.vehicle)
+            imported = _translate(items[first:], self.home, self.vehicle, first)
             self.vehicle.set_mission(imported.mission)
         except SmoothflightError as error:
             reason = str(error) if isinstance(error, MissionError) else f"{SOURCE}: {error}"
@@ -378,7 +382,8 @@ class MissionProtocol:
                 self._ack(partner, mission_result(error)),
                 *self._text.messages(mavlink2.MAV_SEVERITY_ERROR, reason),
             ]
-        self._stored = _Stored(imported.mission, items, imported.waypoint_items)
+        mapping = _shifted(imported.waypoint_items, first)
+        self._stored = _Stored(imported.mission, items, mapping)
         self._complete = self._started = False
         notes = [
             message
@@ -474,6 +479,12 @@ class MissionProtocol:
             mapping = ()
         if len(mapping) != len(mission.waypoints):
             mapping = ()
+        if self.home_item:
+            home = StoredItem(
+                mavlink2.MAV_CMD_NAV_WAYPOINT, mavlink2.MAV_FRAME_GLOBAL,
+                (0.0, 0.0, 0.0, 0.0, self.home.lat_deg, self.home.lon_deg, self.home.alt_amsl_m),
+            )
+            items, mapping = (home, *items), _shifted(mapping, 1)
         self._stored = _Stored(mission, items, mapping)
         return self._stored
 
@@ -494,28 +505,34 @@ class MissionProtocol:
         return mavlink2.MAVLink_mission_ack_message(*partner, result, mission_type)
 
 
-def _source_items(items: tuple[StoredItem, ...]) -> tuple[items_format.MissionItem, ...]:
-    """The items as ``translate`` reads them, named 'item SEQ'; DO_JUMP targets are sequence numbers."""
+def _source_items(items: tuple[StoredItem, ...], first: int = 0) -> tuple[items_format.MissionItem, ...]:
+    """The items as ``translate`` reads them, named 'item SEQ' (numbered from ``first``, as the
+    client numbered them); DO_JUMP targets are sequence numbers."""
     return tuple(
-        items_format.MissionItem(f"item {seq}", item.command, item.frame, item.params, seq)
+        items_format.MissionItem(f"item {first + seq}", item.command, item.frame, item.params, seq)
         for seq, item in enumerate(items)
     )
 
 
+def _shifted(mapping: tuple[tuple[int, ...], ...], first: int) -> tuple[tuple[int, ...], ...]:
+    """Each waypoint's item numbers, counted from ``first``."""
+    return tuple(tuple(seq + first for seq in seqs) for seqs in mapping)
+
+
 def _translate(
-    items: tuple[StoredItem, ...], home: Home, vehicle: MissionVehicle
+    items: tuple[StoredItem, ...], home: Home, vehicle: MissionVehicle, first: int = 0
 ) -> items_format.ImportedMission:
     """The uploaded list as a validated mission with room to turn at every leg, as ``load_mission``
     reads a ``.plan`` file to fly it; a list that does not start with a takeoff takes off to
     MIS_TAKEOFF_ALT first, as PX4 does."""
     for seq, item in enumerate(items):
-        where = f"item {seq}"
+        where = f"item {first + seq}"
         items_format.check_frame(item.frame, SOURCE, where)
         if item.command not in items_format.FLOWN_COMMANDS:
             rule = f"{items_format.command_name(item.command)} is not flown by this vehicle"
             raise UnsupportedCommand(SOURCE, rule, where)
     source = items_format.MissionSource(
-        _source_items(items),
+        _source_items(items, first),
         home,
         SOURCE,
         "uploaded mission",

@@ -108,7 +108,7 @@ class VehicleServer:
         self.status = status
         self.counts = Counts()
         self.texts = StatusText()
-        self.mission = MissionProtocol(vehicle, home, system_id, statustext=self.texts)
+        self.mission = MissionProtocol(vehicle, home, system_id, statustext=self.texts, home_item=ardupilot)
         self.parameters = Parameters(vehicle, schedules or {}, system_id, statustext=self.texts)
         self.telemetry = Telemetry(vehicle, home, system_id, self.mission.current, ardupilot)
         rates = dict(DEFAULT_RATES_HZ)
