@@ -26,6 +26,7 @@ COMMANDS = {
     "serve": "run the helicopter as a live MAVLink vehicle for ground stations and scripts",
     "table1": "the paper's Table 1: the 360-point circle's length by Gauss-Legendre, quad and 2πr",
     "view": "draw flight and telemetry logs as one interactive page",
+    "offboard": "fly a mission on a PX4 or ArduPilot autopilot as its companion computer",
 }
 """Sub-commands in the order ``--help`` shows them; each is ``smoothflight.cli.<name>_cmd``."""
 

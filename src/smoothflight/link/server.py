@@ -38,13 +38,17 @@ from smoothflight.link.mission_protocol import HANDLED as MISSION_MESSAGES
 from smoothflight.link.mission_protocol import MissionProtocol
 from smoothflight.link.parameters import HANDLED as PARAMETER_MESSAGES
 from smoothflight.link.parameters import Parameters
+from smoothflight.link.setpoints import setpoint_from
 from smoothflight.link.statustext import StatusText
 from smoothflight.link.streams import DEFAULT_RATES_HZ, GPS_RAW_INT_HZ, Streams, Telemetry
 from smoothflight.mission import Home
-from smoothflight.sim.live import LandedState, LiveEvent, LiveVehicle
+from smoothflight.sim.live import FlightMode, LandedState, LiveEvent, LiveVehicle
 
-__all__ = ["STATUS_PERIOD_S", "Counts", "VehicleServer"]
+__all__ = ["SETPOINT_LOSS_WALL_S", "STATUS_PERIOD_S", "Counts", "VehicleServer"]
 
+SETPOINT_LOSS_WALL_S = 0.25
+"""Wall-clock seconds without a setpoint before OFFBOARD counts them lost (beside the simulated
+COM_OF_LOSS_T)."""
 STATUS_PERIOD_S = 1.0
 """Wall-clock seconds between two status lines (and two checks for silent clients)."""
 
@@ -88,8 +92,15 @@ class VehicleServer:
         notices: TextIO | None = None,
         status: TextIO | None = None,
         tlog: bool = False,
+        ardupilot: bool = False,
     ) -> None:
         self.vehicle = vehicle
+        if ardupilot:
+            # Copter's GUIDED: no stream needed to enter it, setpoints flown only once its own
+            # takeoff is done, and none lost: the last position is held.
+            vehicle.offboard_loss_s = None
+            vehicle.offboard_needs_stream = False
+            vehicle.setpoints_in_air_only = True
         self.links = links
         self.system_id = system_id
         self.speedup = speedup
@@ -97,18 +108,20 @@ class VehicleServer:
         self.status = status
         self.counts = Counts()
         self.texts = StatusText()
-        self.mission = MissionProtocol(vehicle, home, system_id, statustext=self.texts)
+        self.mission = MissionProtocol(vehicle, home, system_id, statustext=self.texts, home_item=ardupilot)
         self.parameters = Parameters(vehicle, schedules or {}, system_id, statustext=self.texts)
-        self.telemetry = Telemetry(vehicle, home, system_id, self.mission.current)
+        self.telemetry = Telemetry(vehicle, home, system_id, self.mission.current, ardupilot)
         rates = dict(DEFAULT_RATES_HZ)
         if vehicle.estimate_ned_m is not None:
             rates[m.MAVLINK_MSG_ID_GPS_RAW_INT] = GPS_RAW_INT_HZ
         self.streams = Streams(rates)
-        self.commands = CommandHandler(vehicle, self.streams, self.telemetry)
+        self.commands = CommandHandler(vehicle, self.streams, self.telemetry, ardupilot)
         self.stopped = ""
         self._tlog: list[bytes] | None = [] if tlog else None
         self._tlog_origin_us = int(time.time() * 1e6)
         self._flew = False
+        self._setpoint_refusals: set[str] = set()
+        self._setpoint_wall_s = -math.inf
         self._shown: tuple[bool, str, int] = (vehicle.armed, vehicle.flight_mode, vehicle.fsm_mode)
 
     # sending
@@ -146,7 +159,9 @@ class VehicleServer:
         """One T_s of the vehicle (up to ``ticks`` of them when nothing happens in between:
         ``LiveVehicle.advance``), its events and its streams."""
         vehicle = self.vehicle
-        if ticks > 1:
+        self._watch_setpoints()
+        # In OFFBOARD the setpoints' loss is watched at every tick, so the ticks go one by one.
+        if ticks > 1 and vehicle.flight_mode is not FlightMode.OFFBOARD:
             self.counts.ticks += vehicle.advance(ticks)
         else:
             vehicle.step()
@@ -220,6 +235,8 @@ class VehicleServer:
             self._command(link, msg)
         elif kind == "MANUAL_CONTROL":
             self._sticks(msg)
+        elif kind == "SET_POSITION_TARGET_LOCAL_NED":
+            self._setpoint(msg)
         elif kind in MISSION_MESSAGES:
             for reply in self.mission.handle(msg, self.vehicle.time_s):
                 self.send(reply, link)
@@ -242,6 +259,29 @@ class VehicleServer:
             reply = self.telemetry.build(msg_id)
             if reply is not None:
                 self.send(reply, link)
+
+    def _setpoint(self, msg: Any) -> None:
+        """A setpoint for OFFBOARD (link/setpoints.py); a refused one is told once per reason."""
+        setpoint = setpoint_from(msg, float(self.vehicle.attitude_rad[2]))
+        if isinstance(setpoint, str):
+            if setpoint not in self._setpoint_refusals:
+                self._setpoint_refusals.add(setpoint)
+                self.statustext(setpoint, m.MAV_SEVERITY_WARNING)
+            return
+        self.vehicle.setpoint(setpoint)
+        self._setpoint_wall_s = time.monotonic()
+
+    def _watch_setpoints(self) -> None:
+        """PX4's COM_OF_LOSS_T on the simulated clock, and not before SETPOINT_LOSS_WALL_S of wall
+        clock without one: a vehicle simulated 20 times faster than real time cannot ask a
+        companion on a shared machine to answer within a millisecond or two."""
+        v = self.vehicle
+        loss = v.offboard_loss_s
+        if loss is None or v.flight_mode is not FlightMode.OFFBOARD:
+            return
+        stalled = time.monotonic() - self._setpoint_wall_s > SETPOINT_LOSS_WALL_S
+        if stalled and v.setpoints.age_s(v.time_s) > loss:
+            v.setpoints_lost()
 
     def _sticks(self, msg: Any) -> None:
         def axis(value: int, neutral: float, low: float) -> float:

@@ -25,9 +25,9 @@ from pymavlink.dialects.v20 import common as m
 
 from smoothflight import __version__
 from smoothflight.formats.geodesy import to_geodetic
-from smoothflight.link.modes import custom_mode
+from smoothflight.link.modes import COPTER_MODES, custom_mode
 from smoothflight.mission import Home
-from smoothflight.sim.live import LiveVehicle
+from smoothflight.sim.live import FlightMode, LiveVehicle
 
 __all__ = [
     "DEFAULT_RATES_HZ",
@@ -191,9 +191,16 @@ class Telemetry:
     """Builds the vehicle's messages from its state now; ``build(msg_id)`` is None for an id it has not."""
 
     def __init__(
-        self, vehicle: LiveVehicle, home: Home, system_id: int, mission_current: Callable[[], Any]
+        self,
+        vehicle: LiveVehicle,
+        home: Home,
+        system_id: int,
+        mission_current: Callable[[], Any],
+        ardupilot: bool = False,
     ) -> None:
         self.vehicle = vehicle
+        self.ardupilot = ardupilot
+        """HEARTBEAT as ArduPilot Copter (autopilot ARDUPILOTMEGA, Copter mode numbers)."""
         self.home = home
         self.system_id = system_id
         self._builders: dict[int, Callable[[], Any]] = {
@@ -211,6 +218,7 @@ class Telemetry:
             m.MAVLINK_MSG_ID_MISSION_CURRENT: mission_current,
             m.MAVLINK_MSG_ID_AUTOPILOT_VERSION: self.autopilot_version,
             m.MAVLINK_MSG_ID_GPS_RAW_INT: self.gps_raw_int,
+            m.MAVLINK_MSG_ID_POSITION_TARGET_LOCAL_NED: self.position_target_local_ned,
         }
         self._geodesy = LocalGeodesy(home)
         self._gps_geodesy = LocalGeodesy(home)
@@ -246,9 +254,11 @@ class Telemetry:
         v = self.vehicle
         base = m.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | (m.MAV_MODE_FLAG_SAFETY_ARMED if v.armed else 0)
         status = m.MAV_STATE_EMERGENCY if v.lost else m.MAV_STATE_ACTIVE if v.armed else m.MAV_STATE_STANDBY
-        return m.MAVLink_heartbeat_message(
-            m.MAV_TYPE_HELICOPTER, m.MAV_AUTOPILOT_PX4, base, custom_mode(v.flight_mode), status, 3
-        )
+        if self.ardupilot:
+            autopilot, mode = m.MAV_AUTOPILOT_ARDUPILOTMEGA, COPTER_MODES[v.flight_mode]
+        else:
+            autopilot, mode = m.MAV_AUTOPILOT_PX4, custom_mode(v.flight_mode)
+        return m.MAVLink_heartbeat_message(m.MAV_TYPE_HELICOPTER, autopilot, base, mode, status, 3)
 
     def sys_status(self) -> Any:
         present = 0
@@ -297,6 +307,23 @@ class Telemetry:
         throttle = max(0, min(100, round(50.0 * (collective + 1.0))))
         _, _, z = self._position()
         return m.MAVLink_vfr_hud_message(ground, ground, heading, throttle, self.home.alt_amsl_m - z, -vz)
+
+    def position_target_local_ned(self) -> Any | None:
+        """The setpoint OFFBOARD flies (as PX4 reports it, position, velocity and yaw), None
+        outside OFFBOARD or before any setpoint."""
+        v = self.vehicle
+        last = v.setpoints.last
+        if last is None or v.flight_mode is not FlightMode.OFFBOARD:
+            return None
+        r = last.reference
+        mask = (
+            m.POSITION_TARGET_TYPEMASK_AX_IGNORE | m.POSITION_TARGET_TYPEMASK_AY_IGNORE
+            | m.POSITION_TARGET_TYPEMASK_AZ_IGNORE | m.POSITION_TARGET_TYPEMASK_YAW_RATE_IGNORE
+        )
+        return m.MAVLink_position_target_local_ned_message(
+            self._ms(), m.MAV_FRAME_LOCAL_NED, mask, r.x, r.y, r.z, r.vx, r.vy, r.vz, 0.0, 0.0, 0.0,
+            r.psi, 0.0,
+        )
 
     def home_position(self) -> Any:
         lat, lon = self._home_e7
