@@ -293,6 +293,11 @@ class Companion:
         while self.running:
             self._beat()
             self._receive(WAIT_POLL_S)
+            if self.phase is Phase.LANDING and not self.view.armed:
+                # The disarm ends the flight as it arrives: an autopilot that stops sending once it
+                # has disarmed (serve --once) sends no later boot time to clock a tick.
+                self._landed(self._tick_time(self._tick))
+                break
             lost = self._link.lost(self._wall())
             if lost:
                 self._finish(EndReason.INTERRUPTED, f"{lost}; stopped streaming", 1)
@@ -457,11 +462,14 @@ class Companion:
             self._land(t_s, "hold done: NAV_LAND where it is")
         elif self.phase is Phase.LANDING:
             if not view.armed:
-                code = 0 if self._safe_landing is None else 1
-                self._notify("landed and disarmed")
-                self._finish(EndReason.END, f"landed and disarmed at t = {t_s - self._fsm_t0:.2f} s", code)
+                self._landed(t_s)
             elif t_s - self._phase_t0 > LAND_TIMEOUT_S:
                 self._fail(f"the autopilot did not disarm within {LAND_TIMEOUT_S:g} s of NAV_LAND")
+
+    def _landed(self, t_s: float) -> None:
+        code = 0 if self._safe_landing is None else 1
+        self._notify("landed and disarmed")
+        self._finish(EndReason.END, f"landed and disarmed at t = {t_s - self._fsm_t0:.2f} s", code)
 
     def _render_ahead(self) -> None:
         """Step the FSM once for this tick, and once more (up to the lead) or not at all (down
