@@ -63,7 +63,7 @@ FIGURES = (
     Figure("control_tick_us_p99", "the same, 99th percentile", "control"),
     Figure("closed_loop_rtf", "closed loop on complex.yaml (sr, 4 sub-steps), simulated s per wall s", "sim",
            (">=", 1000.0)),
-    Figure("closed_loop_rtf_cpu", "the same per CPU second of the process", "sim"),
+    Figure("closed_loop_rtf_cpu", "the same per CPU second of the process", "sim", (">=", 4000.0)),
     Figure("closed_loop_tick_us", "the same run's wall time per tick", "sim"),
     Figure("closed_loop_rtf_2substeps", "the closed loop with 2 sub-steps of 0.01 s", "sim"),
     Figure("ekf_step_us_median", "EKF step per IMU sample, median", "estimation"),

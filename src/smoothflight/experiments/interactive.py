@@ -252,5 +252,8 @@ def schedule_plot(traces: Mapping[str, Trace], title: str, scenario: str, seed: 
 def plot_div(figure: go.Figure, div_id: str) -> str:
     """The figure as a ``<div>`` and its script, for a page that loads plotly.js once."""
     return str(
-        figure.to_html(full_html=False, include_plotlyjs=False, div_id=div_id, config={"displaylogo": False})
+        figure.to_html(  # validated as it was built
+            full_html=False, include_plotlyjs=False, div_id=div_id, config={"displaylogo": False},
+            validate=False,
+        )
     )

@@ -84,11 +84,13 @@ def page_html(
     (for a folder of pages that share it)."""
     view = view_figure(tracks, marks)
     config = {"responsive": True, "displaylogo": False}
+    # The figures were validated as they were built; a second pass costs seconds a page.
     scene = view.scene.to_html(
-        full_html=False, include_plotlyjs=plotlyjs, div_id=SCENE_ID, auto_play=False, config=config
+        full_html=False, include_plotlyjs=plotlyjs, div_id=SCENE_ID, auto_play=False, config=config,
+        validate=False,
     )
     timeline = view.timeline.to_html(
-        full_html=False, include_plotlyjs=False, div_id=TIMELINE_ID, config=config
+        full_html=False, include_plotlyjs=False, div_id=TIMELINE_ID, config=config, validate=False
     )
     script = STATE_SCRIPT % {
         "scene": json.dumps(SCENE_ID),
