@@ -10,6 +10,7 @@ import numpy as np
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
+from smoothflight.fsm.modes import Mode
 from smoothflight.view.drawing import FIGURE_HEIGHT_PX, TRACK_COLOURS, drawn_rows, f32
 from smoothflight.view.track import Track
 
@@ -53,18 +54,7 @@ ANGLES = ("φ", "θ", "ψ")
 
 INPUTS = ("δ_col", "δ_lon", "δ_lat", "δ_ped", "δ_t")
 
-FSM_ORDER = (
-    "Off",
-    "Ground",
-    "Runup",
-    "Takeoff",
-    "Hover",
-    "WP_follow",
-    "WP_land",
-    "Descent",
-    "Pilot_assist",
-    "End",
-)
+FSM_ORDER = tuple(mode.label for mode in Mode)
 """The FSM's states in the order of its mode codes: their colours do not depend on the flight."""
 
 
