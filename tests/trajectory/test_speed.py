@@ -125,8 +125,11 @@ def test_hermite_matches_scipy_pchip_between_interior_knots(speeds, data):
         arriving = _slope(schedules[k - 1], 1.0) / lengths[k - 1]
         leaving = _slope(schedules[k], 0.0) / lengths[k]
         scale = np.max(np.abs(np.diff(speeds) / lengths))
-        assert arriving == pytest.approx(oracle_slopes[k], rel=1e-9, abs=1e-12 * scale)
-        assert leaving == pytest.approx(oracle_slopes[k], rel=1e-9, abs=1e-12 * scale)
+        # The slopes are differences of speeds: rounding leaves a few ulp of the speeds themselves
+        # over the shortest leg, however flat the schedule.
+        rounding = 16.0 * np.finfo(float).eps * np.max(np.abs(speeds)) / np.min(lengths)
+        assert arriving == pytest.approx(oracle_slopes[k], rel=1e-9, abs=1e-12 * scale + rounding)
+        assert leaving == pytest.approx(oracle_slopes[k], rel=1e-9, abs=1e-12 * scale + rounding)
     for k in range(1, len(speeds) - 2):
         expected = pchip(knots[k] + SIGMA * lengths[k])
         np.testing.assert_allclose(_values(schedules[k]), expected, rtol=1e-9, atol=1e-9)
