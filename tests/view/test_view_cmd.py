@@ -73,7 +73,8 @@ def test_fly_refuses_a_view_page_that_is_not_html_before_flying(tmp_path, capsys
 def test_default_page_and_labels():
     assert str(default_page(["a/b.csv"])) == "a/b.html"
     assert str(default_page(["a/b.csv", "c/d.npz"])) == "a/view.html"
-    assert labels(["a/x.csv", "b/x.csv", "c/y.tlog"]) == ["a/x", "b/x", "y"]
+    assert labels(["a/x.csv", "b/x.csv", "c/y.tlog"]) == ["a/x.csv", "b/x.csv", "y"]
+    assert labels(["out/f.csv", "out/f.tlog", "g.npz"]) == ["f.csv", "f.tlog", "g"]
 
 
 def test_a_log_without_samples_or_with_an_unknown_mode_is_refused_naming_it(tmp_path, capsys):

@@ -44,12 +44,18 @@ def default_page(logs: list[str]) -> Path:
 
 
 def labels(logs: list[str]) -> list[str]:
-    """Each log's name in the legend: its file name without suffix, or its path where names repeat."""
-    stems = [Path(log).stem for log in logs]
-    return [
-        stem if stems.count(stem) == 1 else str(Path(log).with_suffix(""))
-        for stem, log in zip(stems, logs, strict=True)
-    ]
+    """Each log's name in the legend: its file name without suffix; where that repeats, its file
+    name (``f.csv``, ``f.tlog``); where that repeats too, its path."""
+    paths = [Path(log) for log in logs]
+    chosen = []
+    for path in paths:
+        for name in (lambda p: p.stem, lambda p: p.name, str):
+            if [name(other) for other in paths].count(name(path)) == 1:
+                chosen.append(name(path))
+                break
+        else:
+            chosen.append(str(path))  # the same file given twice
+    return chosen
 
 
 def run(args: argparse.Namespace) -> int:
