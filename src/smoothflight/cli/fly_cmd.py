@@ -162,16 +162,17 @@ def parse_estimator(args: argparse.Namespace) -> EstimatorSettings:
     return EstimatorSettings(kind, sensors)
 
 
-def _output_path(option: str, path: str | None, suffixes: tuple[str, ...]) -> None:
+def check_output_suffix(option: str, path: str | None, suffixes: tuple[str, ...]) -> None:
+    """An output file ``path`` given with ``option`` must end in one of ``suffixes`` (UsageError)."""
     if path is not None and Path(path).suffix.lower() not in suffixes:
         raise UsageError(f"{option}: {path}: the file must end in {' or '.join(suffixes)}")
 
 
 def run(args: argparse.Namespace) -> int:
     options = plan_options(args)
-    _output_path("--log", args.log, LOG_SUFFIXES)
+    check_output_suffix("--log", args.log, LOG_SUFFIXES)
     fmt = plot_format(args.plot) if args.plot else ""
-    _output_path("--view", args.view, (".html",))
+    check_output_suffix("--view", args.view, (".html",))
     for output in (args.log, args.plot, args.geojson, args.view):
         if output:
             require_folder(output)

@@ -17,7 +17,7 @@ import json
 import sys
 
 from smoothflight.atomic import atomic_open, require_folder
-from smoothflight.cli.fly_cmd import LOG_SUFFIXES, _output_path, plan_options, summary
+from smoothflight.cli.fly_cmd import LOG_SUFFIXES, check_output_suffix, plan_options, summary
 from smoothflight.cli.mission_args import add_mission_arguments, load_for_flight
 from smoothflight.cli.smoothing_args import (
     add_render_argument,
@@ -111,7 +111,7 @@ def _say(line: str) -> None:
 def run(args: argparse.Namespace) -> int:
     options = plan_options(args)
     settings = _settings(args)
-    _output_path("--log", args.log, LOG_SUFFIXES)
+    check_output_suffix("--log", args.log, LOG_SUFFIXES)
     for output in (args.log, args.tlog):
         if output:
             require_folder(output)

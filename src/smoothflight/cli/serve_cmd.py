@@ -20,7 +20,14 @@ from typing import TYPE_CHECKING
 
 from smoothflight.atomic import atomic_open, require_folder
 from smoothflight.cli.fault_args import add_fault_arguments, faults_from_args
-from smoothflight.cli.fly_cmd import LOG_SUFFIXES, parse_estimator, parse_seed, parse_wind, plan_options
+from smoothflight.cli.fly_cmd import (
+    LOG_SUFFIXES,
+    check_output_suffix,
+    parse_estimator,
+    parse_seed,
+    parse_wind,
+    plan_options,
+)
 from smoothflight.cli.smoothing_args import (
     add_render_argument,
     add_smoothing_arguments,
@@ -180,8 +187,7 @@ def run(args: argparse.Namespace) -> int:
     max_time = math.inf
     if args.max_time is not None:
         max_time = bounded_float(args.max_time, "--max-time:", 0.0, unit="s")
-    if args.log is not None and Path(args.log).suffix.lower() not in LOG_SUFFIXES:
-        raise UsageError(f"--log: {args.log}: the file must end in {' or '.join(LOG_SUFFIXES)}")
+    check_output_suffix("--log", args.log, LOG_SUFFIXES)
     for output in (args.log, args.tlog):
         if output:
             require_folder(output)
