@@ -26,8 +26,8 @@ def test_a_tlog_reads_back_as_the_flight_it_was_written_from(tmp_path):
     assert np.allclose(track.speed_mps, np.abs(log["u"][rows]), rtol=1e-6)
     assert track.reference_ned_m is None and track.error_m is None and track.rotor_rad_s is None
     # Heartbeats on the written ticks that are multiples of 50 (0, 100, 200, 300): Ground at tick 0
-    # (AUTO.READY, which pymavlink does not name), WP_follow (AUTO.MISSION) from tick 100 on.
-    assert [b.state for b in track.bands] == ["UNKNOWN", "MISSION"]
+    # (AUTO.READY), WP_follow (AUTO.MISSION) from tick 100 on.
+    assert [b.state for b in track.bands] == ["READY", "MISSION"]
     assert track.bands[1].t0_s == pytest.approx(log["t"][100], abs=2e-6)
     assert "100 LOCAL_POSITION_NED" in track.header[0] and "4 HEARTBEAT" in track.header[0]
 

@@ -6,8 +6,9 @@ messages: LOCAL_POSITION_NED (x, y, z, and the speed from vx, vy, vz), or, in a 
 GLOBAL_POSITION_INT about its first fix (north, east, relative altitude). ATTITUDE is interpolated
 to those times (ψ unwrapped first), SERVO_OUTPUT_RAW servos 1–5 are read as δ_col, δ_lon, δ_lat,
 δ_ped, δ_t on the usual 1000–2000 µs scale (1500 µs is δ = 0), POSITION_TARGET_LOCAL_NED is the
-reference when the vehicle reports one, and HEARTBEAT's mode (pymavlink's name for it) is the
-state band. A log without position messages is refused.
+reference when the vehicle reports one, and HEARTBEAT's mode (pymavlink's name for it; READY for
+PX4's AUTO.READY, which pymavlink does not name) is the state band. A log without position
+messages is refused.
 """
 
 from __future__ import annotations
@@ -24,6 +25,8 @@ from smoothflight.view.track import Band, Track, band_segments
 
 __all__ = ["TlogError", "track_from_tlog"]
 
+PX4_AUTO_MAIN = 4
+PX4_AUTO_READY = 1
 SERVO_CENTRE_US = 1500.0
 SERVO_HALF_RANGE_US = 500.0
 TYPES = (
@@ -66,6 +69,19 @@ def _series(messages: list, fields: tuple[str, ...]) -> tuple[np.ndarray, np.nda
     return times, values.reshape(len(messages), len(fields))
 
 
+def _mode_name(heartbeat) -> str:
+    """pymavlink's name of the heartbeat's mode; READY for PX4's AUTO.READY (on the ground, ready
+    for a mission), which pymavlink's PX4 table lacks."""
+    from pymavlink import mavutil
+
+    custom = heartbeat.custom_mode
+    if heartbeat.autopilot == mavutil.mavlink.MAV_AUTOPILOT_PX4 and (
+        (custom >> 16) & 0xFF == PX4_AUTO_MAIN and (custom >> 24) & 0xFF == PX4_AUTO_READY
+    ):
+        return "READY"
+    return str(mavutil.mode_string_v10(heartbeat))
+
+
 def _held(times: np.ndarray, at: np.ndarray, values: list[str]) -> list[str]:
     """The value in force at each of ``at`` (the last one received before; the first before it)."""
     index = np.clip(np.searchsorted(times, at, side="right") - 1, 0, len(values) - 1)
@@ -78,8 +94,6 @@ def _interpolated(times: np.ndarray, values: np.ndarray, at: np.ndarray) -> np.n
 
 def track_from_tlog(path: str | Path, label: str | None = None) -> Track:
     """The track of the telemetry log at ``path``."""
-    from pymavlink import mavutil
-
     source = Path(path)
     if not source.is_file():
         raise TlogError(f"{source}: cannot be read (no such file)")
@@ -120,7 +134,7 @@ def track_from_tlog(path: str | Path, label: str | None = None) -> Track:
     if found["HEARTBEAT"]:
         beats = found["HEARTBEAT"]
         beat_times = np.array([m._timestamp for m in beats]) - start
-        bands = band_segments(t, _held(beat_times, t, [mavutil.mode_string_v10(m) for m in beats]))
+        bands = band_segments(t, _held(beat_times, t, [_mode_name(m) for m in beats]))
     counts = ", ".join(f"{len(v)} {k}" for k, v in found.items() if v)
     return Track(
         label=label or source.name,
