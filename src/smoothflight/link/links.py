@@ -10,6 +10,14 @@ mavutil starts with), parses robustly (garbage and bad CRCs come back as BAD_DAT
 and, with a signing key, signs what it sends and drops what is not signed with that key. A link
 notes the clients it hears (system/component ids) and when one goes silent, on the wall clock:
 a client's heartbeat rate does not follow the vehicle's simulated time.
+
+Sending is batched: a link collects the packets it is given and writes them as one datagram (on
+``tcpin``, one write to the stream) when the next would take it past ``DATAGRAM_BYTES`` or when
+the vehicle loop calls :meth:`Link.flush` (before it waits on the wall clock, after it answers
+what it received, at exit). PX4 and ArduPilot put one packet in each datagram; the MAVLink
+parsers of pymavlink, MAVSDK and QGroundControl read a datagram as a byte stream and take every
+packet in it, and at ``--speedup max`` one system call per packet would cost more than the flight
+(docs/link.md, "Datagrams").
 """
 
 from __future__ import annotations
@@ -24,6 +32,7 @@ from pymavlink.dialects.v20 import common as mavlink2
 from smoothflight.errors import UsageError
 
 __all__ = [
+    "DATAGRAM_BYTES",
     "DEFAULT_LINKS",
     "SCHEMES",
     "SILENT_AFTER_S",
@@ -40,6 +49,10 @@ DEFAULT_LINKS = ("udpout:127.0.0.1:14550", "udpout:127.0.0.1:14540")
 
 SILENT_AFTER_S = 5.0
 """Wall-clock seconds without a message after which a client is reported silent."""
+
+DATAGRAM_BYTES = 1400
+"""The most a batch of packets fills of one datagram: below Ethernet's 1472-byte UDP payload, so
+nothing is fragmented on the way."""
 
 _RULE = "must read udpout:HOST:PORT, udpin:HOST:PORT or tcpin:HOST:PORT (PORT 0 to 65535; 0 only to listen)"
 
@@ -79,13 +92,33 @@ def is_loopback(url: LinkUrl) -> bool:
         return False
 
 
+class _Batch:
+    """The packets a link has packed and not yet written: pymavlink's ``MAVLink.file``."""
+
+    def __init__(self, connection: Any) -> None:
+        self._connection = connection
+        self._pending = bytearray()
+
+    def write(self, packet: bytes) -> None:
+        if len(self._pending) + len(packet) > DATAGRAM_BYTES:
+            self.flush()
+        self._pending += packet
+
+    def flush(self) -> None:
+        if self._pending:
+            self._connection.write(bytes(self._pending))
+            self._pending.clear()
+
+
 class Link:
-    """One open link: non-blocking receive, send to its peers, the clients it has heard."""
+    """One open link: non-blocking receive, batched send to its peers, the clients it has heard."""
 
     def __init__(self, url: LinkUrl, connection: Any) -> None:
         self.url = url
         self.connection = connection
         self.mav: mavlink2.MAVLink = connection.mav
+        self._batch = _Batch(connection)
+        self.mav.file = self._batch
         self.clients: dict[tuple[int, int], float] = {}
         self._own_system = connection.source_system
 
@@ -110,9 +143,13 @@ class Link:
             messages.append(msg)
 
     def send(self, msg: Any) -> bytes:
-        """Pack ``msg`` for this link (its sequence number, its signature) and send it; the bytes sent."""
+        """Pack ``msg`` for this link (its sequence number, its signature) into the batch; its bytes."""
         self.mav.send(msg)
         return bytes(msg.get_msgbuf())
+
+    def flush(self) -> None:
+        """Write the batch now."""
+        self._batch.flush()
 
     def heard(self, msg: Any, now_s: float) -> str:
         """Note the sender of a valid message; a line to print when it is a new client, else ""."""
@@ -137,6 +174,7 @@ class Link:
         return 0 if signing.secret_key is None else signing.reject_count
 
     def close(self) -> None:
+        self.flush()
         self.connection.close()
 
 

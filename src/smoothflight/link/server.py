@@ -56,6 +56,10 @@ MAX_SPEED_POLL_S = 0.001
 """At ``--speedup max`` the links are polled once a millisecond of wall clock (a few ticks), not
 every tick: a receive is a system call, and a client cannot tell a millisecond."""
 
+QUIET_RUN_S = 1.0
+"""At ``--speedup max``, the most simulated time flown in one compiled run (the links are polled
+between runs: a command waits at most this much simulated time)."""
+
 STICK_FULL_SCALE = 1000.0
 """MANUAL_CONTROL's axes: x, y, r in −1000…1000, z in 0…1000."""
 INT16_MAX = 32767
@@ -125,19 +129,19 @@ class VehicleServer:
         self._shown: tuple[bool, str, int] = (vehicle.armed, vehicle.flight_mode, vehicle.fsm_mode)
 
     # sending
-    def _log(self, packet: bytes) -> None:
+    def _log(self, packet: bytes, t_s: float | None = None) -> None:
         if self._tlog is not None:
-            t_us = self._tlog_origin_us + round(1e6 * self.vehicle.time_s)
+            t_us = self._tlog_origin_us + round(1e6 * (self.vehicle.time_s if t_s is None else t_s))
             self._tlog.append(struct.pack(">Q", t_us) + packet)
 
-    def send(self, msg: Any, link: Link | None = None) -> None:
-        """Send ``msg`` on ``link``, or on every link; logged once."""
+    def send(self, msg: Any, link: Link | None = None, t_s: float | None = None) -> None:
+        """Send ``msg`` on ``link``, or on every link; logged once, at simulated time ``t_s`` (default now)."""
         packet = b""
         for each in (link,) if link is not None else self.links:
             sent = each.send(msg)
             packet = packet or sent
         if packet:
-            self._log(packet)
+            self._log(packet, t_s)
             self.counts.sent += 1
 
     def statustext(self, text: str, severity: int = m.MAV_SEVERITY_INFO) -> None:
@@ -157,15 +161,21 @@ class VehicleServer:
 
     def tick(self, ticks: int = 1) -> None:
         """One T_s of the vehicle (up to ``ticks`` of them when nothing happens in between:
-        ``LiveVehicle.advance``), its events and its streams."""
+        ``LiveVehicle.advance``), its events and its streams. The streams due at the ticks of a
+        compiled run before its last are built afterwards from the log rows of those ticks: the
+        messages, bytes and sequence numbers a tick-by-tick run sends."""
         vehicle = self.vehicle
         self._watch_setpoints()
+        start = vehicle.tick
         # In OFFBOARD the setpoints' loss is watched at every tick, so the ticks go one by one.
         if ticks > 1 and vehicle.flight_mode is not FlightMode.OFFBOARD:
-            self.counts.ticks += vehicle.advance(ticks)
+            flown = vehicle.advance(ticks)
         else:
             vehicle.step()
-            self.counts.ticks += 1
+            flown = 1
+        self.counts.ticks += flown
+        if flown > 1:
+            self._streams_within(start + 1, start + flown - 1)
         self._flew = self._flew or vehicle.armed
         for event in vehicle.events():
             self._event(event)
@@ -184,22 +194,31 @@ class VehicleServer:
         for msg in self.mission.poll(now):
             self.send(msg)
 
+    def _streams_within(self, first: int, last: int) -> None:
+        """The streams due at boot ticks ``first`` to ``last`` of the compiled run just flown, each
+        tick's messages built from what the vehicle showed then (``LiveVehicle.shown_at``)."""
+        vehicle, streams, ts = self.vehicle, self.streams, self.vehicle.ts
+        tick = first
+        while True:
+            tick = max(tick, _first_tick_at(streams.next_due_s, ts))
+            if tick > last:
+                return
+            t_s = tick * ts
+            for msg in self.telemetry.build_at(streams.due(t_s), vehicle.shown_at(tick)):
+                self.send(msg, t_s=t_s)
+            tick += 1
+
     def _quiet_ticks(self, max_time_s: float) -> int:
-        """The ticks to fly before the next one at which a stream, the mission protocol or the
-        time limit is due, that one included (at least 1, at most a second's worth): flown at
-        once, they change nothing a client sees, since the streams are sent at the same ticks."""
+        """The ticks to fly before the next one at which the mission protocol or the time limit is
+        due, that one included (at least 1, at most ``QUIET_RUN_S``' worth): flown at once, they
+        change nothing a client sees, since the streams of the ticks inside are built from their rows."""
         ts = self.vehicle.ts
-        due = min(self.streams.next_due_s, self.mission.deadline_s, max_time_s)
-        tick = round(self.vehicle.time_s / ts)
-        most = round(1.0 / ts)
+        due = min(self.mission.deadline_s, max_time_s)
+        tick = self.vehicle.tick
+        most = round(QUIET_RUN_S / ts)
         if due - tick * ts >= most * ts:
             return most
-        ticks = max(1, math.ceil((due - tick * ts) / ts))
-        while ticks > 1 and (tick + ticks - 1) * ts >= due:
-            ticks -= 1
-        while ticks < most and (tick + ticks) * ts < due:
-            ticks += 1
-        return ticks
+        return max(1, min(most, _first_tick_at(due, ts) - tick))
 
     def finished_flight(self) -> bool:
         """The vehicle has flown, landed and disarmed, or the flight was lost."""
@@ -208,10 +227,16 @@ class VehicleServer:
 
     # receiving
     def poll(self) -> None:
-        """Every message waiting on every link, dispatched."""
+        """Every message waiting on every link, dispatched; the replies written at once."""
         for link in self.links:
             for msg in link.receive():
                 self._dispatch(link, msg)
+        self.flush()
+
+    def flush(self) -> None:
+        """Every link's batch of packets written now (links.py)."""
+        for link in self.links:
+            link.flush()
 
     def _addressed_elsewhere(self, msg: Any) -> bool:
         target = getattr(msg, "target_system", 0)
@@ -336,6 +361,12 @@ class VehicleServer:
     ) -> str:
         """Tick until ``stop()`` names a reason, the flight is over (``once``) or the time is up;
         the reason ("landed", "lost", "time", or stop's)."""
+        try:
+            return self._run(once, max_time_s, stop)
+        finally:
+            self.flush()
+
+    def _run(self, once: bool, max_time_s: float, stop: Callable[[], str]) -> str:
         period = 0.0 if self.speedup is None else self.vehicle.ts / self.speedup
         wall0 = time.perf_counter()
         next_second = time.monotonic() + STATUS_PERIOD_S
@@ -347,6 +378,7 @@ class VehicleServer:
             if self.vehicle.time_s >= max_time_s:
                 return "time"
             if period > 0.0:
+                self.flush()  # the tick's messages leave before the wait for its deadline
                 deadline = wall0 + self.counts.ticks * period
                 late = time.perf_counter() - deadline
                 if late > 0.0:
@@ -364,3 +396,15 @@ class VehicleServer:
             reason = stop()
             if reason:
                 return reason
+
+
+def _first_tick_at(t_s: float, ts: float) -> int:
+    """The first tick k with k·ts ≥ t_s (a huge k for an infinite t_s)."""
+    if not math.isfinite(t_s):
+        return 2**62
+    k = max(0, math.ceil(t_s / ts))
+    while k > 0 and (k - 1) * ts >= t_s:
+        k -= 1
+    while k * ts < t_s:
+        k += 1
+    return k

@@ -28,6 +28,7 @@ from smoothflight.formats.geodesy import to_geodetic
 from smoothflight.link.modes import COPTER_MODES, custom_mode
 from smoothflight.mission import Home
 from smoothflight.sim.live import FlightMode, LiveVehicle
+from smoothflight.sim.live_shown import Shown
 
 __all__ = [
     "DEFAULT_RATES_HZ",
@@ -198,7 +199,7 @@ class Telemetry:
         mission_current: Callable[[], Any],
         ardupilot: bool = False,
     ) -> None:
-        self.vehicle = vehicle
+        self.vehicle: LiveVehicle | Shown = vehicle
         self.ardupilot = ardupilot
         """HEARTBEAT as ArduPilot Copter (autopilot ARDUPILOTMEGA, Copter mode numbers)."""
         self.home = home
@@ -230,6 +231,16 @@ class Telemetry:
     def build(self, msg_id: int) -> Any | None:
         builder = self._builders.get(msg_id)
         return None if builder is None else builder()
+
+    def build_at(self, msg_ids: list[int], shown: Shown) -> list[Any]:
+        """The messages ``msg_ids`` as the vehicle showed itself at an earlier tick
+        (``LiveVehicle.shown_at``), by the same builders."""
+        live, self.vehicle = self.vehicle, shown
+        try:
+            built = [self.build(msg_id) for msg_id in msg_ids]
+        finally:
+            self.vehicle = live
+        return [msg for msg in built if msg is not None]
 
     # the clock
     def _ms(self) -> int:

@@ -43,6 +43,7 @@ from smoothflight.sim.live_fsm import hover_here, logged, on_plan, redirected, s
 from smoothflight.sim.live_offboard import OFFBOARD_LOSS_S, SETPOINT_FRESH_S, Setpoints, setpoint_mode
 from smoothflight.sim.live_plans import return_plan, speed_plan, takeoff_plan
 from smoothflight.sim.live_reference import Reference, brake_step, outputs, posctl_step
+from smoothflight.sim.live_shown import Shown
 from smoothflight.sim.live_view import ON_SKIDS_M, Task, VehicleView
 from smoothflight.sim.loop import EndReason, Flight, SimSettings, Simulation
 from smoothflight.trajectory.feasibility import flyable_plan
@@ -206,6 +207,19 @@ class LiveVehicle(VehicleView):
                 return flown
         self.step()
         return 1
+
+    def shown_at(self, tick: int) -> Shown:
+        """What the vehicle showed at boot tick ``tick``, one of the flight's ticks since the start
+        of the compiled run :meth:`advance` flew last (sim/live_shown.py): x(t) and the δ applied
+        before it from the flight log's rows, the rest as now."""
+        sim = self._need_sim()
+        k = tick - self._arm_tick
+        if not 0 < k <= sim.k:
+            raise ValueError(f"tick {tick}: not a tick of the flight in progress")
+        if k == sim.k:
+            return Shown(self, tick * self.ts, tuple(sim.x.tolist()), self.controls)
+        log = sim.log_so_far()
+        return Shown(self, tick * self.ts, tuple(log.states[k].tolist()), Sticks(*log.inputs[k - 1].tolist()))
 
     def _before_tick(self, sim: Simulation) -> None:
         if self._offboard:

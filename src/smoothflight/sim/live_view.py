@@ -9,6 +9,7 @@ state and the command in force (docs/live.md, "Modes").
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from enum import StrEnum
 
 import numpy as np
@@ -24,11 +25,41 @@ from smoothflight.sim.loop import SimSettings, Simulation
 from smoothflight.sim.metrics import ned_velocity_at
 from smoothflight.trajectory.plan import Plan
 
-__all__ = ["GROUND_MODES", "ON_SKIDS_M", "ON_SKIDS_MPS", "Task", "VehicleView"]
+__all__ = [
+    "GROUND_MODES",
+    "ON_SKIDS_M",
+    "ON_SKIDS_MPS",
+    "Task",
+    "VehicleView",
+    "attitude_of",
+    "on_skids",
+    "skid_position",
+    "velocity_of",
+]
 
 ON_SKIDS_M, ON_SKIDS_MPS = 0.05, 0.3
 """The landing detector's skid height and speed (ground contact holds them far lower)."""
 GROUND_MODES = frozenset({Mode.OFF, Mode.GROUND, Mode.RUNUP})
+
+
+def skid_position(x: Sequence[float], cg_height_m: float) -> tuple[float, float, float]:
+    """The skids' NED position (m) of the plant state ``x`` (its c.g.'s position)."""
+    return (float(x[st.X]), float(x[st.Y]), float(x[st.Z] + cg_height_m))
+
+
+def velocity_of(x: Sequence[float]) -> tuple[float, float, float]:
+    """The NED velocity (m/s) of the plant state ``x`` (body velocities turned by φ, θ, ψ)."""
+    return ned_velocity_at(*(float(x[j]) for j in (st.U, st.V, st.W, st.PHI, st.THETA, st.PSI)))
+
+
+def attitude_of(x: Sequence[float]) -> tuple[float, float, float]:
+    """φ, θ, ψ of the plant state ``x`` (ψ wrapped to [−π, π))."""
+    return (float(x[st.PHI]), float(x[st.THETA]), float(math.remainder(x[st.PSI], 2.0 * math.pi)))
+
+
+def on_skids(position_ned_m: tuple[float, float, float], velocity_ned_mps: tuple[float, float, float]) -> bool:
+    """The skids within ``ON_SKIDS_M`` of the ground, slower than ``ON_SKIDS_MPS``."""
+    return -position_ned_m[2] < ON_SKIDS_M and math.hypot(*velocity_ned_mps) < ON_SKIDS_MPS
 
 
 class Task(StrEnum):
@@ -72,6 +103,11 @@ class VehicleView:
         return self._tick * self.ts
 
     @property
+    def tick(self) -> int:
+        """T_s ticks since boot."""
+        return self._tick
+
+    @property
     def armed(self) -> bool:
         return self._sim is not None
 
@@ -95,19 +131,21 @@ class VehicleView:
     @property
     def position_ned_m(self) -> tuple[float, float, float]:
         """The skids' NED position (m) in the mission's local frame; altitude is −z."""
-        x = self._state
-        return (float(x[st.X]), float(x[st.Y]), float(x[st.Z] + self._p[prm.CG_HEIGHT]))
+        return skid_position(self._state, self.cg_height_m)
+
+    @property
+    def cg_height_m(self) -> float:
+        """The c.g.'s height above the skids (m)."""
+        return float(self._p[prm.CG_HEIGHT])
 
     @property
     def velocity_ned_mps(self) -> tuple[float, float, float]:
-        x = self._state
-        return ned_velocity_at(*(float(x[j]) for j in (st.U, st.V, st.W, st.PHI, st.THETA, st.PSI)))
+        return velocity_of(self._state)
 
     @property
     def attitude_rad(self) -> tuple[float, float, float]:
         """φ, θ, ψ (ψ wrapped to [−π, π))."""
-        x = self._state
-        return (float(x[st.PHI]), float(x[st.THETA]), float(math.remainder(x[st.PSI], 2.0 * math.pi)))
+        return attitude_of(self._state)
 
     @property
     def rates_rad_s(self) -> tuple[float, float, float]:
@@ -169,6 +207,11 @@ class VehicleView:
 
     @property
     def landed_state(self) -> LandedState:
+        return self.landed_state_with(self._on_skids)
+
+    def landed_state_with(self, skids_down: Callable[[], bool]) -> LandedState:
+        """The landed state, with ``skids_down`` saying whether the skids are on the ground (asked
+        only in the air, in a state that does not say it)."""
         sim = self._sim
         if sim is None:
             return LandedState.UNDEFINED if self.lost else LandedState.ON_GROUND
@@ -179,7 +222,7 @@ class VehicleView:
             return LandedState.TAKEOFF
         if mode in (Mode.WP_LAND, Mode.DESCENT):
             return LandedState.LANDING
-        return LandedState.ON_GROUND if self._on_skids() else LandedState.IN_AIR
+        return LandedState.ON_GROUND if skids_down() else LandedState.IN_AIR
 
     @property
     def flight_mode(self) -> FlightMode:
@@ -204,9 +247,7 @@ class VehicleView:
         return FlightMode.MISSION
 
     def _on_skids(self) -> bool:
-        """The skids within ``ON_SKIDS_M`` of the ground, slower than ``ON_SKIDS_MPS``."""
-        speed = math.hypot(*self.velocity_ned_mps)
-        return -self.position_ned_m[2] < ON_SKIDS_M and speed < ON_SKIDS_MPS
+        return on_skids(self.position_ned_m, self.velocity_ned_mps)
 
     def _on_ground(self) -> bool:
         """Disarmed, or armed and not yet flying, or landed."""
