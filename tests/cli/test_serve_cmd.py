@@ -81,11 +81,13 @@ def test_a_vehicle_that_raises_mid_flight_still_leaves_its_logs(tmp_path, monkey
     from smoothflight.sim.log import read_log
 
     step = LiveVehicle.step
+    broke_at: list[float] = []
 
     def failing_step(vehicle: LiveVehicle) -> None:
         if vehicle.time_s == 0.0:
             vehicle.start_mission()  # arm and go, as a client's mission start does
         if vehicle.time_s >= 3.0:
+            broke_at.append(vehicle.time_s)
             raise RuntimeError("the vehicle broke")
         step(vehicle)
 
@@ -97,7 +99,8 @@ def test_a_vehicle_that_raises_mid_flight_still_leaves_its_logs(tmp_path, monkey
     with pytest.raises(RuntimeError, match="the vehicle broke"):
         main(["serve", *args])
     flight = read_log(log)
-    assert flight["t"][-1] == pytest.approx(3.0, abs=0.03)  # every tick flown until the fault
+    # Every tick flown until the fault (the first tick after 3 s that is not one of a compiled run).
+    assert flight["t"][-1] == pytest.approx(broke_at[0] - 0.02, abs=1e-9)
     replay = mavutil.mavlink_connection(str(tlog))
     heartbeats = 0
     while (msg := replay.recv_msg()) is not None:
