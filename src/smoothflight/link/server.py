@@ -197,16 +197,21 @@ class VehicleServer:
     def _streams_within(self, first: int, last: int) -> None:
         """The streams due at boot ticks ``first`` to ``last`` of the compiled run just flown, each
         tick's messages built from what the vehicle showed then (``LiveVehicle.shown_at``)."""
-        vehicle, streams, ts = self.vehicle, self.streams, self.vehicle.ts
+        streams, ts = self.streams, self.vehicle.ts
+        due: list[tuple[int, list[int]]] = []
         tick = first
         while True:
             tick = max(tick, _first_tick_at(streams.next_due_s, ts))
             if tick > last:
-                return
-            t_s = tick * ts
-            for msg in self.telemetry.build_at(streams.due(t_s), vehicle.shown_at(tick)):
-                self.send(msg, t_s=t_s)
+                break
+            due.append((tick, streams.due(tick * ts)))
             tick += 1
+        if not due:
+            return
+        shown = self.vehicle.shown_at([tick for tick, _ in due])
+        for (tick, msg_ids), at in zip(due, shown, strict=True):
+            for msg in self.telemetry.build_at(msg_ids, at):
+                self.send(msg, t_s=tick * ts)
 
     def _quiet_ticks(self, max_time_s: float) -> int:
         """The ticks to fly before the next one at which the mission protocol or the time limit is

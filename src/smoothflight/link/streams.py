@@ -21,6 +21,7 @@ import math
 from collections.abc import Callable
 from typing import Any
 
+import numpy as np
 from pymavlink.dialects.v20 import common as m
 
 from smoothflight import __version__
@@ -160,15 +161,15 @@ class LocalGeodesy:
         self._at = (0.0, 0.0)
         self._jacobian = (0.0, 0.0, 0.0, 0.0)
 
-    def _exact(self, x: float, y: float) -> tuple[float, float]:
-        lat, lon, _ = to_geodetic(self.home, x, y, 0.0)
-        return float(lat), float(lon)
-
     def _reanchor(self, x: float, y: float) -> None:
         h = self.STEP_M
-        north_plus, north_minus = self._exact(x + h, y), self._exact(x - h, y)
-        east_plus, east_minus = self._exact(x, y + h), self._exact(x, y - h)
-        self._anchor, self._at = (x, y), self._exact(x, y)
+        # The anchor and its four neighbours in one call: pymap3d's cost is per call, not per point.
+        lat, lon, _ = to_geodetic(
+            self.home, np.array([x, x + h, x - h, x, x]), np.array([y, y, y, y + h, y - h]), 0.0
+        )
+        points = zip(np.asarray(lat).tolist(), np.asarray(lon).tolist(), strict=True)
+        at, north_plus, north_minus, east_plus, east_minus = points
+        self._anchor, self._at = (x, y), at
         self._jacobian = (
             (north_plus[0] - north_minus[0]) / (2 * h), (east_plus[0] - east_minus[0]) / (2 * h),
             (north_plus[1] - north_minus[1]) / (2 * h), (east_plus[1] - east_minus[1]) / (2 * h),

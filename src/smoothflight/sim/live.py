@@ -19,6 +19,7 @@ The vehicle's own plans (takeoff, return) are in sim/live_plans.py. The design i
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -208,18 +209,23 @@ class LiveVehicle(VehicleView):
         self.step()
         return 1
 
-    def shown_at(self, tick: int) -> Shown:
-        """What the vehicle showed at boot tick ``tick``, one of the flight's ticks since the start
+    def shown_at(self, ticks: Sequence[int]) -> list[Shown]:
+        """What the vehicle showed at each of the boot ``ticks``, ticks of the flight since the start
         of the compiled run :meth:`advance` flew last (sim/live_shown.py): x(t) and the δ applied
         before it from the flight log's rows, the rest as now."""
         sim = self._need_sim()
-        k = tick - self._arm_tick
-        if not 0 < k <= sim.k:
-            raise ValueError(f"tick {tick}: not a tick of the flight in progress")
-        if k == sim.k:
-            return Shown(self, tick * self.ts, tuple(sim.x.tolist()), self.controls)
+        ks = np.asarray(ticks, dtype=np.int64) - self._arm_tick
+        if ks.size and not (ks.min() > 0 and ks.max() <= sim.k):
+            raise ValueError(f"ticks {list(ticks)}: not all ticks of the flight in progress")
         log = sim.log_so_far()
-        return Shown(self, tick * self.ts, tuple(log.states[k].tolist()), Sticks(*log.inputs[k - 1].tolist()))
+        # Row k is x(t_k), which is the live state only after the last tick (not yet logged).
+        flown = ks < sim.k
+        states = log.states[ks[flown]].tolist() + [sim.x.tolist()] * int((~flown).sum())
+        controls = log.inputs[ks[flown] - 1].tolist() + [list(self.controls)] * int((~flown).sum())
+        return [
+            Shown(self, tick * self.ts, tuple(x), Sticks(*d))
+            for tick, x, d in zip(ticks, states, controls, strict=True)
+        ]
 
     def _before_tick(self, sim: Simulation) -> None:
         if self._offboard:
