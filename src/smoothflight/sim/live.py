@@ -46,6 +46,7 @@ from smoothflight.sim.live_plans import return_plan, speed_plan, takeoff_plan
 from smoothflight.sim.live_reference import Reference, brake_step, outputs, posctl_step
 from smoothflight.sim.live_shown import Shown
 from smoothflight.sim.live_view import ON_SKIDS_M, Task, VehicleView
+from smoothflight.sim.log import INPUT_START, STATE_START, WIND_START
 from smoothflight.sim.loop import EndReason, Flight, SimSettings, Simulation
 from smoothflight.trajectory.feasibility import flyable_plan
 from smoothflight.trajectory.plan import Plan, PlanOptions
@@ -214,14 +215,19 @@ class LiveVehicle(VehicleView):
         of the compiled run :meth:`advance` flew last (sim/live_shown.py): x(t) and the δ applied
         before it from the flight log's rows, the rest as now."""
         sim = self._need_sim()
-        ks = np.asarray(ticks, dtype=np.int64) - self._arm_tick
-        if ks.size and not (ks.min() > 0 and ks.max() <= sim.k):
+        ks = [tick - self._arm_tick for tick in ticks]
+        if ks and not (min(ks) > 0 and max(ks) <= sim.k):
             raise ValueError(f"ticks {list(ticks)}: not all ticks of the flight in progress")
-        log = sim.log_so_far()
-        # Row k is x(t_k), which is the live state only after the last tick (not yet logged).
-        flown = ks < sim.k
-        states = log.states[ks[flown]].tolist() + [sim.x.tolist()] * int((~flown).sum())
-        controls = log.inputs[ks[flown] - 1].tolist() + [list(self.controls)] * int((~flown).sum())
+        # Row k is x(t_k) and δ_k; x after the last tick flown is not logged yet.
+        flown = [k for k in ks if k < sim.k]
+        data = sim.log_so_far().data
+        rows = data[flown].tolist()
+        before = data[[k - 1 for k in flown]].tolist()
+        states = [row[STATE_START:INPUT_START] for row in rows]
+        controls = [row[INPUT_START:WIND_START] for row in before]
+        for _ in range(len(ks) - len(flown)):
+            states.append(sim.x.tolist())
+            controls.append(list(self.controls))
         return [
             Shown(self, tick * self.ts, tuple(x), Sticks(*d))
             for tick, x, d in zip(ticks, states, controls, strict=True)
