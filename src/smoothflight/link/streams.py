@@ -291,8 +291,9 @@ class Telemetry:
         x, y, z = self._position()
         lat, lon = self._geodesy.lat_lon_deg(x, y)
         alt = self.home.alt_amsl_m - z
-        vx, vy, vz = (float(c) for c in self.vehicle.velocity_ned_mps)
-        heading = math.degrees(float(self.vehicle.attitude_rad[2])) % 360.0
+        v = self.vehicle
+        vx, vy, vz = v.velocity_ned_mps
+        heading = math.degrees(v.attitude_rad[2]) % 360.0
         return m.MAVLink_global_position_int_message(
             self._ms(), round(lat * 1e7), round(lon * 1e7), round(alt * 1000.0),
             round(-z * 1000.0), round(vx * 100.0), round(vy * 100.0), round(vz * 100.0),
@@ -301,21 +302,22 @@ class Telemetry:
 
     def local_position_ned(self) -> Any:
         x, y, z = self._position()
-        vx, vy, vz = (float(c) for c in self.vehicle.velocity_ned_mps)
+        vx, vy, vz = self.vehicle.velocity_ned_mps
         return m.MAVLink_local_position_ned_message(self._ms(), x, y, z, vx, vy, vz)
 
     def attitude(self) -> Any:
-        phi, theta, psi = (float(a) for a in self.vehicle.attitude_rad)
-        p, q, r = (float(w) for w in self.vehicle.rates_rad_s)
+        v = self.vehicle
+        phi, theta, psi = v.attitude_rad
+        p, q, r = v.rates_rad_s
         return m.MAVLink_attitude_message(self._ms(), phi, theta, _wrap_pi(psi), p, q, r)
 
     def vfr_hud(self) -> Any:
         v = self.vehicle
-        vx, vy, vz = (float(c) for c in v.velocity_ned_mps)
+        vx, vy, vz = v.velocity_ned_mps
         ground = math.hypot(vx, vy)
-        heading = round(math.degrees(float(v.attitude_rad[2])) % 360.0) % 360
+        heading = round(math.degrees(v.attitude_rad[2]) % 360.0) % 360
         # The collective is what sets the lift: shown as the throttle a multirotor pilot reads.
-        collective = float(v.controls[0])
+        collective = v.controls[0]
         throttle = max(0, min(100, round(50.0 * (collective + 1.0))))
         _, _, z = self._position()
         return m.MAVLink_vfr_hud_message(ground, ground, heading, throttle, self.home.alt_amsl_m - z, -vz)

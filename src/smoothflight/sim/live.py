@@ -221,15 +221,14 @@ class LiveVehicle(VehicleView):
         # Row k is x(t_k) and δ_k; x after the last tick flown is not logged yet.
         flown = [k for k in ks if k < sim.k]
         data = sim.log_so_far().data
-        rows = data[flown].tolist()
-        before = data[[k - 1 for k in flown]].tolist()
-        states = [row[STATE_START:INPUT_START] for row in rows]
-        controls = [row[INPUT_START:WIND_START] for row in before]
+        states = data[flown, STATE_START:INPUT_START].tolist()
+        controls = data[[k - 1 for k in flown], INPUT_START:WIND_START].tolist()
         for _ in range(len(ks) - len(flown)):
             states.append(sim.x.tolist())
             controls.append(list(self.controls))
+        ts = self.ts
         return [
-            Shown(self, tick * self.ts, tuple(x), Sticks(*d))
+            Shown(self, tick * ts, tuple(x), Sticks(*d))
             for tick, x, d in zip(ticks, states, controls, strict=True)
         ]
 

@@ -11,8 +11,7 @@ makes the message it would have made at that tick (``LiveVehicle.shown_at``).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 from smoothflight.control.manual import Sticks
 from smoothflight.plant import state as st
@@ -26,10 +25,11 @@ if TYPE_CHECKING:
 __all__ = ["Shown"]
 
 
-@dataclass(frozen=True, slots=True)
-class Shown:
+class Shown(NamedTuple):
     """The vehicle at boot time ``time_s``: plant state ``x`` (c.g., ``plant.state`` order) and the
-    sticks δ the tick before applied; modes, arming and health as ``vehicle`` shows them now."""
+    sticks δ the tick before applied; modes, arming and health as ``vehicle`` shows them now.
+    (An immutable tuple rather than a frozen dataclass: one is made per tick a stream is due at,
+    some twenty per simulated second, and a tuple is made several times faster.)"""
 
     vehicle: LiveVehicle
     time_s: float

@@ -49,7 +49,9 @@ def skid_position(x: Sequence[float], cg_height_m: float) -> tuple[float, float,
 
 def velocity_of(x: Sequence[float]) -> tuple[float, float, float]:
     """The NED velocity (m/s) of the plant state ``x`` (body velocities turned by φ, θ, ψ)."""
-    return ned_velocity_at(*(float(x[j]) for j in (st.U, st.V, st.W, st.PHI, st.THETA, st.PSI)))
+    return ned_velocity_at(
+        float(x[st.U]), float(x[st.V]), float(x[st.W]), float(x[st.PHI]), float(x[st.THETA]), float(x[st.PSI])
+    )
 
 
 def attitude_of(x: Sequence[float]) -> tuple[float, float, float]:
@@ -79,6 +81,7 @@ class VehicleView:
         self._settings = settings
         self._params = params
         self._p = prm.to_array(params or prm.load_params())
+        self._cg_height_m = float(self._p[prm.CG_HEIGHT])
         self.ts = settings.fsm.ts_s
         self._tick = 0
         self._arm_tick = 0
@@ -136,7 +139,7 @@ class VehicleView:
     @property
     def cg_height_m(self) -> float:
         """The c.g.'s height above the skids (m)."""
-        return float(self._p[prm.CG_HEIGHT])
+        return self._cg_height_m
 
     @property
     def velocity_ned_mps(self) -> tuple[float, float, float]:
