@@ -48,6 +48,8 @@ def frame(msg: Any, seq: int, system: int, component: int) -> bytes | None:
         return None
     getter, payload_struct, crc_extra, msg_id = layout
     payload = payload_struct.pack(*getter(msg)).rstrip(b"\0") or b"\0"
-    header = _HEADER.pack(MAVLINK2_STX, len(payload), 0, 0, seq, system, component, msg_id & 0xFFFF, msg_id >> 16)
+    header = _HEADER.pack(
+        MAVLINK2_STX, len(payload), 0, 0, seq, system, component, msg_id & 0xFFFF, msg_id >> 16
+    )
     body = header + payload
     return body + _CRC.pack(mcrf4xx(body[1:] + crc_extra))

@@ -135,7 +135,8 @@ class VehicleServer:
             self._tlog.append(struct.pack(">Q", t_us) + packet)
 
     def send(self, msg: Any, link: Link | None = None, t_s: float | None = None) -> None:
-        """Send ``msg`` on ``link``, or on every link; logged once, at simulated time ``t_s`` (default now)."""
+        """Send ``msg`` on ``link``, or on every link; logged once, at simulated time ``t_s`` (now
+        by default)."""
         packet = b""
         for each in (link,) if link is not None else self.links:
             sent = each.send(msg)

@@ -41,25 +41,30 @@ ON_SKIDS_M, ON_SKIDS_MPS = 0.05, 0.3
 """The landing detector's skid height and speed (ground contact holds them far lower)."""
 GROUND_MODES = frozenset({Mode.OFF, Mode.GROUND, Mode.RUNUP})
 
+StateLike = Sequence[float] | np.ndarray
+"""A plant state in ``plant.state`` order: the live array or a log row's values."""
 
-def skid_position(x: Sequence[float], cg_height_m: float) -> tuple[float, float, float]:
+
+def skid_position(x: StateLike, cg_height_m: float) -> tuple[float, float, float]:
     """The skids' NED position (m) of the plant state ``x`` (its c.g.'s position)."""
     return (float(x[st.X]), float(x[st.Y]), float(x[st.Z] + cg_height_m))
 
 
-def velocity_of(x: Sequence[float]) -> tuple[float, float, float]:
+def velocity_of(x: StateLike) -> tuple[float, float, float]:
     """The NED velocity (m/s) of the plant state ``x`` (body velocities turned by φ, θ, ψ)."""
     return ned_velocity_at(
         float(x[st.U]), float(x[st.V]), float(x[st.W]), float(x[st.PHI]), float(x[st.THETA]), float(x[st.PSI])
     )
 
 
-def attitude_of(x: Sequence[float]) -> tuple[float, float, float]:
+def attitude_of(x: StateLike) -> tuple[float, float, float]:
     """φ, θ, ψ of the plant state ``x`` (ψ wrapped to [−π, π))."""
     return (float(x[st.PHI]), float(x[st.THETA]), float(math.remainder(x[st.PSI], 2.0 * math.pi)))
 
 
-def on_skids(position_ned_m: tuple[float, float, float], velocity_ned_mps: tuple[float, float, float]) -> bool:
+def on_skids(
+    position_ned_m: tuple[float, float, float], velocity_ned_mps: tuple[float, float, float]
+) -> bool:
     """The skids within ``ON_SKIDS_M`` of the ground, slower than ``ON_SKIDS_MPS``."""
     return -position_ned_m[2] < ON_SKIDS_M and math.hypot(*velocity_ned_mps) < ON_SKIDS_MPS
 
