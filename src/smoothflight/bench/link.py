@@ -3,8 +3,8 @@
 - ``serve_rtf``: simulated seconds per wall second of the served vehicle flying
   ``examples/complex.yaml`` (sr, 1 m/s turning wind, seed 0) from arm and mission start to its
   disarm, streaming its telemetry at PX4's default rates on a ``udpout`` link to a loopback port
-  nobody listens on (no client), the links polled between the server's runs of ticks (at most a
-  simulated second each; once a millisecond of wall clock); best of the runs after a warm-up.
+  nobody listens on (no client), the links polled after each of the server's runs of ticks (at
+  most a simulated second each) and at least once a millisecond; best of the runs after a warm-up.
 - ``serve_fly_rtf``: ``sim.loop.fly`` on the same mission and settings, in the same run, the same way.
 - ``serve_rtf_share``: the first over the second; the goal is at least half of fly's speed.
 """

@@ -4,8 +4,9 @@ One pass of :meth:`VehicleServer.tick`: the vehicle steps one T_s; its new event
 STATUSTEXT (and, through the mission protocol, MISSION_ITEM_REACHED and MISSION_CURRENT); a
 change of arming, flight mode or landed state sends HEARTBEAT and EXTENDED_SYS_STATE at once;
 the streams due at the new simulated time are sent on every link. The links are polled without
-blocking: at ``--speedup max`` once a millisecond, paced (real time or N× faster) in the wait
-for the tick's wall-clock deadline, so a command is answered within that wait. A tick that ends after
+blocking: at ``--speedup max`` after each run of ticks (at most ``QUIET_RUN_S`` of simulated
+time) and at least once a millisecond, paced (real time or N× faster) in the wait for the tick's wall-clock deadline, so a
+command is answered within that wait. A tick that ends after
 its deadline is counted as missed and the loop carries on from where the schedule is (it does
 not skip simulated time).
 
@@ -53,8 +54,9 @@ STATUS_PERIOD_S = 1.0
 """Wall-clock seconds between two status lines (and two checks for silent clients)."""
 
 MAX_SPEED_POLL_S = 0.001
-"""At ``--speedup max`` the links are polled once a millisecond of wall clock (a few ticks), not
-every tick: a receive is a system call, and a client cannot tell a millisecond."""
+"""At ``--speedup max`` the links are polled after every run of several ticks, and else once a
+millisecond of wall clock, not every tick: a receive is a system call, and a client cannot tell
+a millisecond."""
 
 QUIET_RUN_S = 1.0
 """At ``--speedup max``, the most simulated time flown in one compiled run (the links are polled
@@ -378,6 +380,7 @@ class VehicleServer:
         next_second = time.monotonic() + STATUS_PERIOD_S
         next_poll = 0.0
         while True:
+            ticks = self.counts.ticks
             self.tick(1 if period > 0.0 else self._quiet_ticks(max_time_s))
             if once and self.finished_flight():
                 return "lost" if self.vehicle.lost else "landed"
@@ -393,7 +396,7 @@ class VehicleServer:
                     self.poll()
                 else:
                     self._wait_until(deadline)
-            elif time.perf_counter() >= next_poll:
+            elif self.counts.ticks - ticks > 1 or time.perf_counter() >= next_poll:
                 next_poll = time.perf_counter() + MAX_SPEED_POLL_S
                 self.poll()
             if time.monotonic() >= next_second:
