@@ -1,14 +1,16 @@
 """The vehicle loop of ``smoothflight serve``: tick the live vehicle, talk MAVLink between ticks.
 
-One pass of :meth:`VehicleServer.tick`: the vehicle steps one T_s; its new events go out as
-STATUSTEXT (and, through the mission protocol, MISSION_ITEM_REACHED and MISSION_CURRENT); a
-change of arming, flight mode or landed state sends HEARTBEAT and EXTENDED_SYS_STATE at once;
-the streams due at the new simulated time are sent on every link. The links are polled without
-blocking: at ``--speedup max`` after each run of ticks (at most ``QUIET_RUN_S`` of simulated
-time) and at least once a millisecond, paced (real time or N× faster) in the wait for the tick's wall-clock deadline, so a
-command is answered within that wait. A tick that ends after
-its deadline is counted as missed and the loop carries on from where the schedule is (it does
-not skip simulated time).
+One pass of :meth:`VehicleServer.tick`: the vehicle steps one T_s (at ``--speedup max`` up to
+``QUIET_RUN_S`` of them in one compiled run, whose streams are built afterwards from the run's
+log rows); its new events go out as STATUSTEXT (and, through the mission protocol,
+MISSION_ITEM_REACHED and MISSION_CURRENT); a change of arming, flight mode or landed state sends
+HEARTBEAT and EXTENDED_SYS_STATE at once; the streams due at the new simulated time are sent on
+every link. The links are polled without blocking: at ``--speedup max`` after each run of ticks
+and at least once a millisecond, paced (real time or N× faster) in the wait for the tick's
+wall-clock deadline, so a command is answered within that wait. A tick that ends after its
+deadline is counted as missed and the loop carries on from where the schedule is (it does not
+skip simulated time). Packets are batched per datagram (links.py) and written before every
+wall-clock wait, after every poll and at exit.
 
 A peer's message is dispatched only when it is whole and valid: garbage, bad CRCs and (with a
 signing key) unsigned, wrongly signed or replayed messages are dropped by pymavlink's parser and
