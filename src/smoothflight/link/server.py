@@ -1,13 +1,16 @@
 """The vehicle loop of ``smoothflight serve``: tick the live vehicle, talk MAVLink between ticks.
 
-One pass of :meth:`VehicleServer.tick`: the vehicle steps one T_s; its new events go out as
-STATUSTEXT (and, through the mission protocol, MISSION_ITEM_REACHED and MISSION_CURRENT); a
-change of arming, flight mode or landed state sends HEARTBEAT and EXTENDED_SYS_STATE at once;
-the streams due at the new simulated time are sent on every link. The links are polled without
-blocking: at ``--speedup max`` once a millisecond, paced (real time or N× faster) in the wait
-for the tick's wall-clock deadline, so a command is answered within that wait. A tick that ends after
-its deadline is counted as missed and the loop carries on from where the schedule is (it does
-not skip simulated time).
+One pass of :meth:`VehicleServer.tick`: the vehicle steps one T_s (at ``--speedup max`` up to
+``QUIET_RUN_S`` of them in one compiled run, whose streams are built afterwards from the run's
+log rows); its new events go out as STATUSTEXT (and, through the mission protocol,
+MISSION_ITEM_REACHED and MISSION_CURRENT); a change of arming, flight mode or landed state sends
+HEARTBEAT and EXTENDED_SYS_STATE at once; the streams due at the new simulated time are sent on
+every link. The links are polled without blocking: at ``--speedup max`` after each run of ticks
+and at least once a millisecond, paced (real time or N× faster) in the wait for the tick's
+wall-clock deadline, so a command is answered within that wait. A tick that ends after its
+deadline is counted as missed and the loop carries on from where the schedule is (it does not
+skip simulated time). Packets are batched per datagram (links.py) and written before every
+wall-clock wait, after every poll and at exit.
 
 A peer's message is dispatched only when it is whole and valid: garbage, bad CRCs and (with a
 signing key) unsigned, wrongly signed or replayed messages are dropped by pymavlink's parser and
@@ -53,8 +56,13 @@ STATUS_PERIOD_S = 1.0
 """Wall-clock seconds between two status lines (and two checks for silent clients)."""
 
 MAX_SPEED_POLL_S = 0.001
-"""At ``--speedup max`` the links are polled once a millisecond of wall clock (a few ticks), not
-every tick: a receive is a system call, and a client cannot tell a millisecond."""
+"""At ``--speedup max`` the links are polled after every run of several ticks, and else once a
+millisecond of wall clock, not every tick: a receive is a system call, and a client cannot tell
+a millisecond."""
+
+QUIET_RUN_S = 1.0
+"""At ``--speedup max``, the most simulated time flown in one compiled run (the links are polled
+between runs: a command waits at most this much simulated time)."""
 
 STICK_FULL_SCALE = 1000.0
 """MANUAL_CONTROL's axes: x, y, r in −1000…1000, z in 0…1000."""
@@ -125,19 +133,20 @@ class VehicleServer:
         self._shown: tuple[bool, str, int] = (vehicle.armed, vehicle.flight_mode, vehicle.fsm_mode)
 
     # sending
-    def _log(self, packet: bytes) -> None:
+    def _log(self, packet: bytes, t_s: float | None = None) -> None:
         if self._tlog is not None:
-            t_us = self._tlog_origin_us + round(1e6 * self.vehicle.time_s)
+            t_us = self._tlog_origin_us + round(1e6 * (self.vehicle.time_s if t_s is None else t_s))
             self._tlog.append(struct.pack(">Q", t_us) + packet)
 
-    def send(self, msg: Any, link: Link | None = None) -> None:
-        """Send ``msg`` on ``link``, or on every link; logged once."""
+    def send(self, msg: Any, link: Link | None = None, t_s: float | None = None) -> None:
+        """Send ``msg`` on ``link``, or on every link; logged once, at simulated time ``t_s`` (now
+        by default)."""
         packet = b""
         for each in (link,) if link is not None else self.links:
             sent = each.send(msg)
             packet = packet or sent
         if packet:
-            self._log(packet)
+            self._log(packet, t_s)
             self.counts.sent += 1
 
     def statustext(self, text: str, severity: int = m.MAV_SEVERITY_INFO) -> None:
@@ -157,15 +166,21 @@ class VehicleServer:
 
     def tick(self, ticks: int = 1) -> None:
         """One T_s of the vehicle (up to ``ticks`` of them when nothing happens in between:
-        ``LiveVehicle.advance``), its events and its streams."""
+        ``LiveVehicle.advance``), its events and its streams. The streams due at the ticks of a
+        compiled run before its last are built afterwards from the log rows of those ticks: the
+        messages, bytes and sequence numbers a tick-by-tick run sends."""
         vehicle = self.vehicle
         self._watch_setpoints()
+        start = vehicle.tick
         # In OFFBOARD the setpoints' loss is watched at every tick, so the ticks go one by one.
         if ticks > 1 and vehicle.flight_mode is not FlightMode.OFFBOARD:
-            self.counts.ticks += vehicle.advance(ticks)
+            flown = vehicle.advance(ticks)
         else:
             vehicle.step()
-            self.counts.ticks += 1
+            flown = 1
+        self.counts.ticks += flown
+        if flown > 1:
+            self._streams_within(start + 1, start + flown - 1)
         self._flew = self._flew or vehicle.armed
         for event in vehicle.events():
             self._event(event)
@@ -184,22 +199,36 @@ class VehicleServer:
         for msg in self.mission.poll(now):
             self.send(msg)
 
+    def _streams_within(self, first: int, last: int) -> None:
+        """The streams due at boot ticks ``first`` to ``last`` of the compiled run just flown, each
+        tick's messages built from what the vehicle showed then (``LiveVehicle.shown_at``)."""
+        streams, ts = self.streams, self.vehicle.ts
+        due: list[tuple[int, list[int]]] = []
+        tick = first
+        while True:
+            tick = max(tick, _first_tick_at(streams.next_due_s, ts))
+            if tick > last:
+                break
+            due.append((tick, streams.due(tick * ts)))
+            tick += 1
+        if not due:
+            return
+        shown = self.vehicle.shown_at([tick for tick, _ in due])
+        for (tick, msg_ids), at in zip(due, shown, strict=True):
+            for msg in self.telemetry.build_at(msg_ids, at):
+                self.send(msg, t_s=tick * ts)
+
     def _quiet_ticks(self, max_time_s: float) -> int:
-        """The ticks to fly before the next one at which a stream, the mission protocol or the
-        time limit is due, that one included (at least 1, at most a second's worth): flown at
-        once, they change nothing a client sees, since the streams are sent at the same ticks."""
+        """The ticks to fly before the next one at which the mission protocol or the time limit is
+        due, that one included (at least 1, at most ``QUIET_RUN_S``' worth): flown at once, they
+        change nothing a client sees, since the streams of the ticks inside are built from their rows."""
         ts = self.vehicle.ts
-        due = min(self.streams.next_due_s, self.mission.deadline_s, max_time_s)
-        tick = round(self.vehicle.time_s / ts)
-        most = round(1.0 / ts)
+        due = min(self.mission.deadline_s, max_time_s)
+        tick = self.vehicle.tick
+        most = round(QUIET_RUN_S / ts)
         if due - tick * ts >= most * ts:
             return most
-        ticks = max(1, math.ceil((due - tick * ts) / ts))
-        while ticks > 1 and (tick + ticks - 1) * ts >= due:
-            ticks -= 1
-        while ticks < most and (tick + ticks) * ts < due:
-            ticks += 1
-        return ticks
+        return max(1, min(most, _first_tick_at(due, ts) - tick))
 
     def finished_flight(self) -> bool:
         """The vehicle has flown, landed and disarmed, or the flight was lost."""
@@ -208,10 +237,16 @@ class VehicleServer:
 
     # receiving
     def poll(self) -> None:
-        """Every message waiting on every link, dispatched."""
+        """Every message waiting on every link, dispatched; the replies written at once."""
         for link in self.links:
             for msg in link.receive():
                 self._dispatch(link, msg)
+        self.flush()
+
+    def flush(self) -> None:
+        """Every link's batch of packets written now (links.py)."""
+        for link in self.links:
+            link.flush()
 
     def _addressed_elsewhere(self, msg: Any) -> bool:
         target = getattr(msg, "target_system", 0)
@@ -336,17 +371,25 @@ class VehicleServer:
     ) -> str:
         """Tick until ``stop()`` names a reason, the flight is over (``once``) or the time is up;
         the reason ("landed", "lost", "time", or stop's)."""
+        try:
+            return self._run(once, max_time_s, stop)
+        finally:
+            self.flush()
+
+    def _run(self, once: bool, max_time_s: float, stop: Callable[[], str]) -> str:
         period = 0.0 if self.speedup is None else self.vehicle.ts / self.speedup
         wall0 = time.perf_counter()
         next_second = time.monotonic() + STATUS_PERIOD_S
         next_poll = 0.0
         while True:
+            ticks = self.counts.ticks
             self.tick(1 if period > 0.0 else self._quiet_ticks(max_time_s))
             if once and self.finished_flight():
                 return "lost" if self.vehicle.lost else "landed"
             if self.vehicle.time_s >= max_time_s:
                 return "time"
             if period > 0.0:
+                self.flush()  # the tick's messages leave before the wait for its deadline
                 deadline = wall0 + self.counts.ticks * period
                 late = time.perf_counter() - deadline
                 if late > 0.0:
@@ -355,7 +398,7 @@ class VehicleServer:
                     self.poll()
                 else:
                     self._wait_until(deadline)
-            elif time.perf_counter() >= next_poll:
+            elif self.counts.ticks - ticks > 1 or time.perf_counter() >= next_poll:
                 next_poll = time.perf_counter() + MAX_SPEED_POLL_S
                 self.poll()
             if time.monotonic() >= next_second:
@@ -364,3 +407,15 @@ class VehicleServer:
             reason = stop()
             if reason:
                 return reason
+
+
+def _first_tick_at(t_s: float, ts: float) -> int:
+    """The first tick k with k·ts ≥ t_s (a huge k for an infinite t_s)."""
+    if not math.isfinite(t_s):
+        return 2**62
+    k = max(0, math.ceil(t_s / ts))
+    while k > 0 and (k - 1) * ts >= t_s:
+        k -= 1
+    while k * ts < t_s:
+        k += 1
+    return k

@@ -21,6 +21,7 @@ import math
 from collections.abc import Callable
 from typing import Any
 
+import numpy as np
 from pymavlink.dialects.v20 import common as m
 
 from smoothflight import __version__
@@ -28,6 +29,7 @@ from smoothflight.formats.geodesy import to_geodetic
 from smoothflight.link.modes import COPTER_MODES, custom_mode
 from smoothflight.mission import Home
 from smoothflight.sim.live import FlightMode, LiveVehicle
+from smoothflight.sim.live_shown import Shown
 
 __all__ = [
     "DEFAULT_RATES_HZ",
@@ -159,15 +161,15 @@ class LocalGeodesy:
         self._at = (0.0, 0.0)
         self._jacobian = (0.0, 0.0, 0.0, 0.0)
 
-    def _exact(self, x: float, y: float) -> tuple[float, float]:
-        lat, lon, _ = to_geodetic(self.home, x, y, 0.0)
-        return float(lat), float(lon)
-
     def _reanchor(self, x: float, y: float) -> None:
         h = self.STEP_M
-        north_plus, north_minus = self._exact(x + h, y), self._exact(x - h, y)
-        east_plus, east_minus = self._exact(x, y + h), self._exact(x, y - h)
-        self._anchor, self._at = (x, y), self._exact(x, y)
+        # The anchor and its four neighbours in one call: pymap3d's cost is per call, not per point.
+        lat, lon, _ = to_geodetic(
+            self.home, np.array([x, x + h, x - h, x, x]), np.array([y, y, y, y + h, y - h]), 0.0
+        )
+        points = zip(np.asarray(lat).tolist(), np.asarray(lon).tolist(), strict=True)
+        at, north_plus, north_minus, east_plus, east_minus = points
+        self._anchor, self._at = (x, y), at
         self._jacobian = (
             (north_plus[0] - north_minus[0]) / (2 * h), (east_plus[0] - east_minus[0]) / (2 * h),
             (north_plus[1] - north_minus[1]) / (2 * h), (east_plus[1] - east_minus[1]) / (2 * h),
@@ -198,7 +200,7 @@ class Telemetry:
         mission_current: Callable[[], Any],
         ardupilot: bool = False,
     ) -> None:
-        self.vehicle = vehicle
+        self.vehicle: LiveVehicle | Shown = vehicle
         self.ardupilot = ardupilot
         """HEARTBEAT as ArduPilot Copter (autopilot ARDUPILOTMEGA, Copter mode numbers)."""
         self.home = home
@@ -230,6 +232,16 @@ class Telemetry:
     def build(self, msg_id: int) -> Any | None:
         builder = self._builders.get(msg_id)
         return None if builder is None else builder()
+
+    def build_at(self, msg_ids: list[int], shown: Shown) -> list[Any]:
+        """The messages ``msg_ids`` as the vehicle showed itself at an earlier tick
+        (``LiveVehicle.shown_at``), by the same builders."""
+        live, self.vehicle = self.vehicle, shown
+        try:
+            built = [self.build(msg_id) for msg_id in msg_ids]
+        finally:
+            self.vehicle = live
+        return [msg for msg in built if msg is not None]
 
     # the clock
     def _ms(self) -> int:
@@ -279,8 +291,9 @@ class Telemetry:
         x, y, z = self._position()
         lat, lon = self._geodesy.lat_lon_deg(x, y)
         alt = self.home.alt_amsl_m - z
-        vx, vy, vz = (float(c) for c in self.vehicle.velocity_ned_mps)
-        heading = math.degrees(float(self.vehicle.attitude_rad[2])) % 360.0
+        v = self.vehicle
+        vx, vy, vz = v.velocity_ned_mps
+        heading = math.degrees(v.attitude_rad[2]) % 360.0
         return m.MAVLink_global_position_int_message(
             self._ms(), round(lat * 1e7), round(lon * 1e7), round(alt * 1000.0),
             round(-z * 1000.0), round(vx * 100.0), round(vy * 100.0), round(vz * 100.0),
@@ -289,21 +302,22 @@ class Telemetry:
 
     def local_position_ned(self) -> Any:
         x, y, z = self._position()
-        vx, vy, vz = (float(c) for c in self.vehicle.velocity_ned_mps)
+        vx, vy, vz = self.vehicle.velocity_ned_mps
         return m.MAVLink_local_position_ned_message(self._ms(), x, y, z, vx, vy, vz)
 
     def attitude(self) -> Any:
-        phi, theta, psi = (float(a) for a in self.vehicle.attitude_rad)
-        p, q, r = (float(w) for w in self.vehicle.rates_rad_s)
+        v = self.vehicle
+        phi, theta, psi = v.attitude_rad
+        p, q, r = v.rates_rad_s
         return m.MAVLink_attitude_message(self._ms(), phi, theta, _wrap_pi(psi), p, q, r)
 
     def vfr_hud(self) -> Any:
         v = self.vehicle
-        vx, vy, vz = (float(c) for c in v.velocity_ned_mps)
+        vx, vy, vz = v.velocity_ned_mps
         ground = math.hypot(vx, vy)
-        heading = round(math.degrees(float(v.attitude_rad[2])) % 360.0) % 360
+        heading = round(math.degrees(v.attitude_rad[2]) % 360.0) % 360
         # The collective is what sets the lift: shown as the throttle a multirotor pilot reads.
-        collective = float(v.controls[0])
+        collective = v.controls[0]
         throttle = max(0, min(100, round(50.0 * (collective + 1.0))))
         _, _, z = self._position()
         return m.MAVLink_vfr_hud_message(ground, ground, heading, throttle, self.home.alt_amsl_m - z, -vz)

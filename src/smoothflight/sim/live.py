@@ -19,6 +19,7 @@ The vehicle's own plans (takeoff, return) are in sim/live_plans.py. The design i
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -43,7 +44,9 @@ from smoothflight.sim.live_fsm import hover_here, logged, on_plan, redirected, s
 from smoothflight.sim.live_offboard import OFFBOARD_LOSS_S, SETPOINT_FRESH_S, Setpoints, setpoint_mode
 from smoothflight.sim.live_plans import return_plan, speed_plan, takeoff_plan
 from smoothflight.sim.live_reference import Reference, brake_step, outputs, posctl_step
+from smoothflight.sim.live_shown import Shown
 from smoothflight.sim.live_view import ON_SKIDS_M, Task, VehicleView
+from smoothflight.sim.log import INPUT_START, STATE_START, WIND_START
 from smoothflight.sim.loop import EndReason, Flight, SimSettings, Simulation
 from smoothflight.trajectory.feasibility import flyable_plan
 from smoothflight.trajectory.plan import Plan, PlanOptions
@@ -206,6 +209,28 @@ class LiveVehicle(VehicleView):
                 return flown
         self.step()
         return 1
+
+    def shown_at(self, ticks: Sequence[int]) -> list[Shown]:
+        """What the vehicle showed at each of the boot ``ticks``, ticks of the flight since the start
+        of the compiled run :meth:`advance` flew last (sim/live_shown.py): x(t) and the δ applied
+        before it from the flight log's rows, the rest as now."""
+        sim = self._need_sim()
+        ks = [tick - self._arm_tick for tick in ticks]
+        if ks and not (min(ks) > 0 and max(ks) <= sim.k):
+            raise ValueError(f"ticks {list(ticks)}: not all ticks of the flight in progress")
+        # Row k is x(t_k) and δ_k; x after the last tick flown is not logged yet.
+        flown = [k for k in ks if k < sim.k]
+        data = sim.log_so_far().data
+        states = data[flown, STATE_START:INPUT_START].tolist()
+        controls = data[[k - 1 for k in flown], INPUT_START:WIND_START].tolist()
+        for _ in range(len(ks) - len(flown)):
+            states.append(sim.x.tolist())
+            controls.append(list(self.controls))
+        ts = self.ts
+        return [
+            Shown(self, tick * ts, tuple(x), Sticks(*d))
+            for tick, x, d in zip(ticks, states, controls, strict=True)
+        ]
 
     def _before_tick(self, sim: Simulation) -> None:
         if self._offboard:
