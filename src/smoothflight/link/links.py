@@ -30,7 +30,6 @@ from pymavlink import mavutil
 from pymavlink.dialects.v20 import common as mavlink2
 
 from smoothflight.errors import UsageError
-from smoothflight.link.framing import frame
 
 __all__ = [
     "DATAGRAM_BYTES",
@@ -145,16 +144,8 @@ class Link:
 
     def send(self, msg: Any) -> bytes:
         """Pack ``msg`` for this link (its sequence number, its signature) into the batch; its bytes."""
-        mav = self.mav
-        packet = None if mav.signing.sign_outgoing else frame(msg, mav.seq, mav.srcSystem, mav.srcComponent)
-        if packet is None:
-            mav.send(msg)
-            return bytes(msg.get_msgbuf())
-        self._batch.write(packet)
-        mav.seq = (mav.seq + 1) % 256
-        mav.total_packets_sent += 1
-        mav.total_bytes_sent += len(packet)
-        return packet
+        self.mav.send(msg)
+        return bytes(msg.get_msgbuf())
 
     def flush(self) -> None:
         """Write the batch now."""
