@@ -15,7 +15,7 @@ import pytest
 
 from smoothflight.sensors.kinematics import increments
 from smoothflight.sensors.params import load_sensor_params
-from smoothflight.sensors.suite import SensorError, sense, start_suite
+from smoothflight.sensors.suite import SensorError, gps_measured, sense, start_suite
 from smoothflight.sensors.trajectories import Helix, at_rest, climbing_circle, level_turn
 
 PARAMS = load_sensor_params()
@@ -204,3 +204,15 @@ def test_same_seed_same_readings_and_replay_from_any_tick():
 def test_bad_seed_is_refused(seed):
     with pytest.raises(SensorError, match="seed must be an integer"):
         start_suite(PARAMS, seed)
+
+
+def test_gps_measured_is_the_fix_sense_delivers():
+    helix = level_turn(5.0, 0.25, 10.0)
+    _, readings = record(PARAMS, helix, 200)
+    fixes = [r.gps for r in readings if r.gps is not None]
+    # Measured at ticks 0, 10, ... 190, each delivered 5 ticks later.
+    assert len(fixes) == 200 // PARAMS.decimation(PARAMS.gps.rate_hz)
+    for fix in fixes:
+        again = gps_measured(PARAMS, 3, fix.tick_measured, helix.at(fix.tick_measured * DT))
+        assert np.array_equal(again.position_ned_m, fix.position_ned_m)
+        assert np.array_equal(again.velocity_ned_m_s, fix.velocity_ned_m_s)

@@ -40,6 +40,7 @@ from smoothflight.sim.estimator import (
     SimEstimatorError,
     sensor_seed,
 )
+from smoothflight.sim.faults import Faults, SensorOutage
 from smoothflight.sim.log import ESTIMATE_COLUMNS, HAT_COLUMNS, read_log, write_log
 from smoothflight.sim.loop import SimSettings, fly
 from smoothflight.sim.metrics import REFERENCE_OFFSET_KEY, estimate_metrics, flight_metrics, flight_samples
@@ -346,3 +347,31 @@ def test_a_campaign_run_on_the_estimate_reports_the_estimation_quantities():
     assert record.metrics["E_x"] == flight_metrics(log).E["x"]
     rows = metrics_csv_text([on_x_hat.key], {on_x_hat.key: record}).splitlines()[1:]
     assert [row.split(",")[4] for row in rows] == list(QUANTITIES + ESTIMATE_QUANTITIES)
+
+
+OUTAGE = SensorOutage("gps", 12.0, 6.0)
+
+
+def test_a_gps_outage_takes_the_fixes_of_its_window_from_the_filter_only():
+    """The flight is the plain one bit for bit up to the outage; in it the filter predicts without
+    fixes, so the estimate and then the flown state part from the plain flight's."""
+    plain = short_flight()
+    out = fly(short_plan(), SimSettings(estimator=EKF, faults=Faults(outages=(OUTAGE,))))
+    first = round(OUTAGE.start_s / 0.02)
+    assert np.array_equal(out.log.data[:first], plain.log.data[:first])
+    assert np.array_equal(out.log.estimate[:first], plain.log.estimate[:first], equal_nan=True)
+    window = slice(first, first + round(OUTAGE.duration_s / 0.02))
+    assert not np.array_equal(out.log.estimate[window], plain.log.estimate[window])
+    assert out.log.meta["faults"]["outages"] == [{"sensor": "gps", "start_s": 12.0, "duration_s": 6.0}]
+
+
+def test_on_the_true_state_a_gps_outage_leaves_the_flight_as_it_was():
+    out = fly(short_plan(), SimSettings(faults=Faults(outages=(OUTAGE,))))
+    assert np.array_equal(out.log.data, short_flight(estimator="none").log.data)
+
+
+def test_an_outage_before_the_readings_at_rest_are_taken_is_refused():
+    early = Faults(outages=(SensorOutage("mag", 1.0, 5.0),))
+    with pytest.raises(SimEstimatorError, match="a mag outage at 1 s starts before the readings at rest"):
+        fly(short_plan(), SimSettings(estimator=EKF, faults=early))
+

@@ -30,6 +30,7 @@ from smoothflight.sim.faults import (
     Faults,
     PowerLoss,
     Saturation,
+    SensorOutage,
     StateBias,
     StateNoise,
     StuckActuator,
@@ -158,6 +159,9 @@ def test_disturbance_is_the_gust_sum_plus_a_seeded_turbulence_of_its_own():
         (lambda: StateBias((("z", math.inf),)), "state bias: z"),
         (lambda: Turbulence(40.0), "turbulence: w20_mps"),
         (lambda: Turbulence(7.7, altitude_m=0.0), "turbulence: altitude_m"),
+        (lambda: SensorOutage("imu", 1.0), "sensor outage: sensor"),
+        (lambda: SensorOutage("gps", -1.0), "sensor outage: start_s"),
+        (lambda: SensorOutage("gps", 1.0, 0.0), "sensor outage: duration_s"),
     ],
 )
 def test_a_bad_fault_is_refused_naming_the_fault_and_item(make, words):

@@ -7,6 +7,7 @@
     --power-loss fraction=0.6,t=20
     --state-noise [pos=M][,vel=M/S][,att=DEG][,rate=DEG/S]
     --state-bias NAME=VALUE,...[,t=S]  (x y z m, u v w m/s, phi theta psi deg, p q r deg/s, Omega rad/s)
+    --sensor-outage sensor=gps|mag|baro,t=S[,duration=S]                       (repeatable)
 
 Times in s from Off; angles in degrees on the command line (radians inside). A value that breaks
 a rule is a one-line error naming the option, exit 2.
@@ -21,11 +22,13 @@ from smoothflight.errors import SmoothflightError, UsageError
 from smoothflight.plant.gusts import Gust, GustShape
 from smoothflight.sim.faults import (
     CHANNELS,
+    OUTAGE_SENSORS,
     SENSED_STATES,
     TURBULENCE_LEVELS,
     Faults,
     PowerLoss,
     Saturation,
+    SensorOutage,
     StateBias,
     StateNoise,
     StuckActuator,
@@ -67,6 +70,12 @@ def add_fault_arguments(parser: argparse.ArgumentParser) -> None:
         "--state-bias", metavar="NAME=VALUE,...",
         help="constant offsets on that state from t (s, default 0): x y z (m), u v w (m/s), phi theta psi "
         "(deg), p q r (deg/s), Omega (rad/s)",
+    )
+
+    group.add_argument(
+        "--sensor-outage", action="append", default=[], metavar="sensor=S,t=S[,duration=S]",
+        help="the sensor (gps, mag, baro) delivers nothing from t for duration s (default: to the end); "
+        "with --estimator ekf the filter runs without it; repeatable",
     )
 
 
@@ -187,6 +196,19 @@ def parse_bias(text: str) -> StateBias:
     return _built(option, lambda: StateBias(offsets, start))
 
 
+def parse_outage(text: str) -> SensorOutage:
+    option = "--sensor-outage"
+    pairs = parse_pairs(option, text, ("sensor", "t", "duration"), ("sensor", "t"))
+    sensor = pairs["sensor"]
+    if sensor not in OUTAGE_SENSORS:
+        raise UsageError(f"{option}: unknown sensor {sensor!r} (choose from {', '.join(OUTAGE_SENSORS)})")
+    start = number(option, "t", pairs["t"])
+    duration = math.inf
+    if "duration" in pairs:
+        duration = number(option, "duration", pairs["duration"], allow_inf=True)
+    return _built(option, lambda: SensorOutage(sensor, start, duration))
+
+
 def faults_from_args(args: argparse.Namespace) -> Faults:
     """The ``Faults`` of the command line (none given: a fault-free flight)."""
     return Faults(
@@ -197,4 +219,5 @@ def faults_from_args(args: argparse.Namespace) -> Faults:
         power_loss=parse_power_loss(args.power_loss) if args.power_loss is not None else None,
         noise=parse_noise(args.state_noise) if args.state_noise is not None else None,
         bias=parse_bias(args.state_bias) if args.state_bias is not None else None,
+        outages=tuple(parse_outage(text) for text in args.sensor_outage),
     )

@@ -40,7 +40,7 @@ from smoothflight.link.parameters import HANDLED as PARAMETER_MESSAGES
 from smoothflight.link.parameters import Parameters
 from smoothflight.link.setpoints import setpoint_from
 from smoothflight.link.statustext import StatusText
-from smoothflight.link.streams import DEFAULT_RATES_HZ, GPS_RAW_INT_HZ, Streams, Telemetry
+from smoothflight.link.streams import DEFAULT_RATES_HZ, Streams, Telemetry
 from smoothflight.mission import Home
 from smoothflight.sim.live import FlightMode, LandedState, LiveEvent, LiveVehicle
 
@@ -61,7 +61,9 @@ STICK_FULL_SCALE = 1000.0
 INT16_MAX = 32767
 """MANUAL_CONTROL's value for an axis a joystick does not have."""
 
-_SEVERITY = {"lost": m.MAV_SEVERITY_CRITICAL, "notice": m.MAV_SEVERITY_NOTICE}
+_SEVERITY = {
+    "lost": m.MAV_SEVERITY_CRITICAL, "notice": m.MAV_SEVERITY_NOTICE, "unhealthy": m.MAV_SEVERITY_WARNING,
+}
 _COMMANDS = frozenset({"COMMAND_LONG", "COMMAND_INT"})
 
 
@@ -111,10 +113,7 @@ class VehicleServer:
         self.mission = MissionProtocol(vehicle, home, system_id, statustext=self.texts, home_item=ardupilot)
         self.parameters = Parameters(vehicle, schedules or {}, system_id, statustext=self.texts)
         self.telemetry = Telemetry(vehicle, home, system_id, self.mission.current, ardupilot)
-        rates = dict(DEFAULT_RATES_HZ)
-        if vehicle.estimate_ned_m is not None:
-            rates[m.MAVLINK_MSG_ID_GPS_RAW_INT] = GPS_RAW_INT_HZ
-        self.streams = Streams(rates)
+        self.streams = Streams(DEFAULT_RATES_HZ)
         self.commands = CommandHandler(vehicle, self.streams, self.telemetry, ardupilot)
         self.stopped = ""
         self._tlog: list[bytes] | None = [] if tlog else None

@@ -10,6 +10,12 @@ HOME_POSITION carry it as WGS-84 through ``formats.geodesy`` (pymap3d), altitude
 level and relative to home. With the EKF on board, GLOBAL_POSITION_INT and LOCAL_POSITION_NED
 report the estimate x̂ (what a PX4 vehicle reports: its own belief), without it the true state.
 
+Sensors: SYS_STATUS has the GPS, gyro, accelerometer, magnetometer and barometer present and
+enabled, and healthy unless a fault of the flight makes them unavailable or wrong
+(sim/sensor_health.py). GPS_RAW_INT carries the simulated receiver's fix (sim/live_gps.py): the
+noisy reading, 3D fix or none in an outage, time_usec its time of validity, eph and epv the model's
+HDOP and VDOP × 100, h_acc, v_acc and vel_acc its 1σ errors (horizontal as √2 σ per axis).
+
 Fuel: the plant burns fuel mass; BATTERY_STATUS (function PROPULSION, type UNKNOWN, no cell
 voltages) and SYS_STATUS.battery_remaining give the fuel left as a percentage of a full tank, the
 propulsion-energy figure ground stations show.
@@ -55,11 +61,9 @@ DEFAULT_RATES_HZ = {
     m.MAVLINK_MSG_ID_SERVO_OUTPUT_RAW: 1.0,
     # PX4's mission manager sends MISSION_CURRENT by itself, not as a configured stream.
     m.MAVLINK_MSG_ID_MISSION_CURRENT: 1.0,
+    m.MAVLINK_MSG_ID_GPS_RAW_INT: 1.0,
 }
 """PX4's simulator defaults (its MAVLink "normal" mode) for the messages this vehicle has."""
-
-GPS_RAW_INT_HZ = 1.0
-"""GPS_RAW_INT, streamed when the vehicle flies on the EKF (it has a GPS receiver then)."""
 
 SENSOR_BITS = {
     "gyro": m.MAV_SYS_STATUS_SENSOR_3D_GYRO,
@@ -354,17 +358,22 @@ class Telemetry:
             CAPABILITIES, _version_word(), 0, 0, 0, [0] * 8, [0] * 8, [0] * 8, 0, 0, self.system_id
         )
 
-    def gps_raw_int(self) -> Any | None:
-        estimate = self.vehicle.estimate_ned_m
-        if estimate is None:
-            return None
-        x, y, z = (float(c) for c in self.vehicle.position_ned_m)
+    def gps_raw_int(self) -> Any:
+        gps = self.vehicle.gps_reading
+        t_us = round(1e6 * gps.valid_s)
+        if not gps.fix:
+            return m.MAVLink_gps_raw_int_message(
+                t_us, m.GPS_FIX_TYPE_NO_FIX, 0, 0, 0, UINT16_MAX, UINT16_MAX, UINT16_MAX, UINT16_MAX, 0
+            )
+        x, y, z = gps.position_ned_m
         lat, lon = self._gps_geodesy.lat_lon_deg(x, y)
-        alt = self.home.alt_amsl_m - z
-        vx, vy, _ = (float(c) for c in self.vehicle.velocity_ned_mps)
+        vx, vy, _ = gps.velocity_ned_mps
         course = math.degrees(math.atan2(vy, vx)) % 360.0
+        alt_mm = round((self.home.alt_amsl_m - z) * 1000.0)
         return m.MAVLink_gps_raw_int_message(
-            self._us(), m.GPS_FIX_TYPE_3D_FIX, round(lat * 1e7), round(lon * 1e7), round(alt * 1000.0),
-            UINT16_MAX, UINT16_MAX, round(100.0 * math.hypot(vx, vy)),
-            round(100.0 * course) % 36000, 255,
+            t_us, m.GPS_FIX_TYPE_3D_FIX, round(lat * 1e7), round(lon * 1e7), alt_mm,
+            min(UINT16_MAX - 1, round(100.0 * gps.hdop)), min(UINT16_MAX - 1, round(100.0 * gps.vdop)),
+            round(100.0 * math.hypot(vx, vy)), round(100.0 * course) % 36000, gps.satellites,
+            0, round(1000.0 * gps.horizontal_std_m), round(1000.0 * gps.vertical_std_m),
+            round(1000.0 * gps.speed_std_mps),
         )

@@ -97,6 +97,13 @@ def start_suite(params: SensorParams, seed: int) -> SensorSuiteState:
     )
 
 
+def gps_measured(params: SensorParams, seed: int, tick: int, truth: TrueKinematics) -> GpsSample:
+    """The fix :func:`sense` measures at GPS tick ``tick`` from ``truth``: the same draws, without the
+    suite's state (a reader of the GPS alone, as the live vehicle's link, need not run the suite)."""
+    draws = standard_normals(seed, TICK_STREAM, tick, DRAWS_PER_TICK)
+    return measure_gps(params.gps, truth, draws[GPS_NOISE], tick)
+
+
 def sense(params: SensorParams, state: SensorSuiteState, truth: TrueKinematics,
           ground_z_m: float = 0.0) -> tuple[SensorSuiteState, SensorReadings]:
     """Sample every sensor due at ``state.tick`` from ``truth`` (the truth at t = tick / f_imu).

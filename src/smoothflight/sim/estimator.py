@@ -21,13 +21,15 @@ pilot's takeover reads it); at the first tick in any other state ``initialise_at
 them and the filter steps on from there. Those rows of the estimate table stay NaN.
 
 The sensors take their own seed, derived from the run seed (:func:`sensor_seed`), so the wind and
-the sensor noise never share a stream.
+the sensor noise never share a stream. A sensor outage (``sim.faults.SensorOutage``) removes that
+sensor's readings in its window; the filter predicts on without them. It may not start before the
+readings at rest are all taken: the filter starts from one of each.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from enum import StrEnum
 
 import numpy as np
@@ -42,6 +44,7 @@ from smoothflight.plant import state as st
 from smoothflight.plant.dynamics import evaluate
 from smoothflight.sensors import SensorParams, SensorReadings, load_sensor_params, sense, start_suite
 from smoothflight.sensors.plant_state import kinematics_from_plant
+from smoothflight.sim.faults import SensorOutage
 from smoothflight.sim.log import ERROR_COLUMNS, ERROR_START, ESTIMATE_COLUMNS, ESTIMATE_INDEX, HAT_START
 
 REST_MODES = frozenset({int(Mode.OFF), int(Mode.GROUND)})
@@ -54,6 +57,8 @@ HAT = slice(HAT_START, HAT_START + st.N_STATE)
 ERROR = slice(ERROR_START, ERROR_START + len(ERROR_COLUMNS))
 HEIGHT_COLUMN = ESTIMATE_INDEX["height_agl"]
 NEES_COLUMN = ESTIMATE_INDEX["nees"]
+OUTAGE_READINGS = {"gps": "gps", "mag": "magnetometer", "baro": "barometer"}
+"""``SensorOutage.sensor`` → the field of ``SensorReadings`` it empties."""
 
 
 class SimEstimatorError(SmoothflightError):
@@ -98,12 +103,25 @@ def rest_readings_available(ground_time_s: float, ts_s: float) -> int:
     return 1 + math.floor(ground_time_s / ts_s + 1e-9)
 
 
+def check_outages(outages: tuple[SensorOutage, ...], ground_time_s: float, ts_s: float) -> None:
+    """With the EKF, no outage may start before the readings at rest are taken: the filter starts
+    from at least one reading of each sensor (SimEstimatorError)."""
+    at_rest = rest_readings_available(ground_time_s, ts_s)
+    for outage in outages:
+        if outage.ticks(ts_s)[0] < at_rest:
+            raise SimEstimatorError(
+                f"estimator: a {outage.sensor} outage at {outage.start_s:g} s starts before the readings at "
+                f"rest are taken: start it at {at_rest * ts_s:g} s or later (the filter initialises on them)"
+            )
+
+
 class LoopEstimator:
     """One run's sensors and filter: the suite and filter states, the readings taken at rest, the
     held sonar height and the preallocated estimate table (one row per tick, NaN until filled)."""
 
     def __init__(self, settings: EstimatorSettings, run_seed: int, params: np.ndarray, ts_s: float,
-                 ground_time_s: float, rows: int, reference_offset_m: float) -> None:
+                 ground_time_s: float, rows: int, reference_offset_m: float,
+                 outages: tuple[SensorOutage, ...] = ()) -> None:
         sensors = settings.sensors if settings.sensors is not None else load_sensor_params()
         if abs(sensors.imu.period_s - ts_s) > 1e-12:
             raise SimEstimatorError(
@@ -116,6 +134,8 @@ class LoopEstimator:
                 f"estimator: Ground time {ground_time_s:g} s is too short to initialise the filter: "
                 f"it needs {needed} ticks at rest for one GPS fix ({sensors.gps.latency_s:g} s latency)"
             )
+        check_outages(outages, ground_time_s, ts_s)
+        self._outages = tuple((OUTAGE_READINGS[o.sensor], *o.ticks(ts_s)) for o in outages)
         self.sensors = sensors
         self.params = params
         self.gravity_m_s2 = float(params[prm.GRAVITY])
@@ -139,6 +159,10 @@ class LoopEstimator:
         truth = kinematics_from_plant(x, xdot, self.gravity_m_s2)
         before = self.suite
         self.suite, readings = sense(self.sensors, before, truth)
+        if self._outages:
+            silenced = [name for name, first, end in self._outages if first <= k < end]
+            if silenced:
+                readings = replace(readings, **dict.fromkeys(silenced))
         if self.estimate is None:
             assert self.rest is not None, "the readings at rest are kept until the filter starts"
             if m0 in REST_MODES:
@@ -165,8 +189,9 @@ class LoopEstimator:
 
 
 def start_estimator(settings: EstimatorSettings, run_seed: int, params: np.ndarray, ts_s: float,
-                    ground_time_s: float, rows: int, reference_offset_m: float) -> LoopEstimator | None:
+                    ground_time_s: float, rows: int, reference_offset_m: float,
+                    outages: tuple[SensorOutage, ...] = ()) -> LoopEstimator | None:
     """The run's estimator hook, or None when the loop flies on the true state."""
     if settings.kind is EstimatorKind.NONE:
         return None
-    return LoopEstimator(settings, run_seed, params, ts_s, ground_time_s, rows, reference_offset_m)
+    return LoopEstimator(settings, run_seed, params, ts_s, ground_time_s, rows, reference_offset_m, outages)

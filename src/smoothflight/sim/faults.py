@@ -10,7 +10,9 @@ A flight's faults are one ``Faults`` value in ``SimSettings``; the loop prepares
 - engine: ``PowerLoss`` cuts the engine's maximum power to a fraction from a time on, through the
   plant's parameter vector (:func:`plant_params`);
 - sensing: white noise and a constant bias on the state the FSM and the autopilot fly on
-  (:func:`sense`); the plant, the log and the safety envelope keep the true state.
+  (:func:`sense`); the plant, the log and the safety envelope keep the true state;
+- sensors: an outage silences the GPS, the magnetometer or the barometer for a window
+  (``SensorOutage``); the EKF then runs without that sensor's readings (sim/estimator.py).
 
 Random draws (turbulence, noise) come from their own child streams of the run's seed, so adding a
 fault never changes the paper's wind, and the same seed and faults give the same flight.
@@ -52,6 +54,8 @@ SENSED_GROUPS = {
 }
 """The navigation states a sensor error acts on, by group (body velocities and rates, NED position)."""
 SENSED_STATES = (*(st.STATE_NAMES[j] for group in SENSED_GROUPS.values() for j in group), "Omega")
+OUTAGE_SENSORS = ("gps", "mag", "baro")
+"""The sensors an outage can silence (``SensorOutage``)."""
 
 
 class FaultError(SmoothflightError):
@@ -175,6 +179,29 @@ class StateBias:
 
 
 @dataclass(frozen=True)
+class SensorOutage:
+    """From ``start_s`` for ``duration_s`` (inf: to the end) ``sensor`` delivers nothing: a GPS
+    dropout, a magnetometer or barometer that failed. The IMU has no outage: it drives the EKF's
+    prediction, and a vehicle without it cannot fly."""
+
+    sensor: str
+    start_s: float
+    duration_s: float = math.inf
+
+    def __post_init__(self) -> None:
+        _check(self.sensor in OUTAGE_SENSORS, "sensor outage", "sensor",
+               f"must be one of {', '.join(OUTAGE_SENSORS)}, got {self.sensor!r}")
+        _start("sensor outage", self.start_s)
+        _check(not math.isnan(self.duration_s) and self.duration_s > 0.0, "sensor outage", "duration_s",
+               f"must be > 0 s (inf: to the end), got {self.duration_s!r}")
+
+    def ticks(self, ts: float) -> tuple[int, float]:
+        """[first, end): the ticks at which the sensor delivers nothing (end inf: to the end)."""
+        end = math.inf if math.isinf(self.duration_s) else tick_of(self.start_s + self.duration_s, ts)
+        return tick_of(self.start_s, ts), end
+
+
+@dataclass(frozen=True)
 class Faults:
     """Everything that goes wrong in one flight; the default is a fault-free flight."""
 
@@ -185,11 +212,12 @@ class Faults:
     power_loss: PowerLoss | None = None
     noise: StateNoise | None = None
     bias: StateBias | None = None
+    outages: tuple[SensorOutage, ...] = ()
 
     @property
     def active(self) -> bool:
         return any((self.gusts, self.turbulence, self.saturation, self.stuck, self.power_loss, self.noise,
-                    self.bias))
+                    self.bias, self.outages))
 
     def describe(self) -> dict:
         """The faults as plain JSON values for the log's metadata (only those present)."""
@@ -202,6 +230,8 @@ class Faults:
                 out[name] = _plain(value)
         if self.stuck:
             out["stuck"] = [_plain(s) for s in self.stuck]
+        if self.outages:
+            out["outages"] = [_plain(o) for o in self.outages]
         return out
 
 

@@ -31,6 +31,7 @@ from smoothflight.fsm.heading import initial_heading
 from smoothflight.mission import Mission, Settings
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
+from smoothflight.sim.estimator import EstimatorKind, check_outages
 from smoothflight.sim.live_events import (
     FlightMode,
     LandedState,
@@ -50,6 +51,8 @@ from smoothflight.trajectory.plan import Plan, PlanOptions
 
 __all__ = ["STICK_TIMEOUT_S", "FlightMode", "LandedState", "LiveEvent", "LiveVehicle", "Refused"]
 
+SENSOR_LABELS = {"gps": "GPS", "gyro": "gyro", "accel": "accelerometer", "mag": "magnetometer",
+                 "baro": "barometer"}
 STICK_TIMEOUT_S = 1.0
 """MANUAL or POSCTL without stick input for this long (simulated) holds position."""
 MANUAL_AUTHORITY = 0.1
@@ -77,6 +80,7 @@ class LiveVehicle(VehicleView):
         takeoff_alt_m: float = 2.5,
     ) -> None:
         super().__init__(settings or SimSettings(), params)
+        _check_settings(self._settings)
         self._options = options or PlanOptions()
         self._autopilot = autopilot
         self._flights: list[Flight] = []
@@ -100,6 +104,7 @@ class LiveVehicle(VehicleView):
         self.setpoints_in_air_only = False
         """ArduPilot: setpoints are flown only in the air, after its own NAV_TAKEOFF; others are dropped."""
         self._offboard_airborne = False
+        self._faulty: dict[str, str] = {}
         self.takeoff_alt_m = takeoff_alt_m
         self.return_alt_m = 10.0
         self.cruise_speed_mps = 5.0
@@ -133,6 +138,10 @@ class LiveVehicle(VehicleView):
             raise Refused("settings: disarm first (a flight keeps the settings it started with)")
         if settings.fsm.ts_s != self.ts:
             raise Refused(f"settings: the sample time is {self.ts:g} s, got {settings.fsm.ts_s:g} s")
+        try:
+            _check_settings(settings)
+        except SmoothflightError as error:
+            raise Refused(f"settings: {error}") from None
         self._settings = settings
 
     @property
@@ -185,12 +194,15 @@ class LiveVehicle(VehicleView):
         self._tick += 1
         sim = self._sim
         if sim is None:
+            if self._faulty:
+                self._watch_sensors()  # the flight that had the faults is over
             return
         if sim.k + 2 >= sim.rows:
             sim.grow(2 * sim.rows)
         self._before_tick(sim)
         sim.step()
         self._after_tick(sim)
+        self._watch_sensors()
 
     def advance(self, ticks: int) -> int:
         """Up to ``ticks`` T_s at once, at least one: with no hold or pilot acting inside a tick,
@@ -203,9 +215,23 @@ class LiveVehicle(VehicleView):
             flown = sim.fly_ordinary(min(sim.k + ticks, sim.rows - 2))
             if flown:
                 self._tick += flown
+                self._watch_sensors()
                 return flown
         self.step()
         return 1
+
+    def _watch_sensors(self) -> None:
+        """A sensor that turns faulty or recovers is told ("unhealthy", "healthy" events)."""
+        faulty = self.sensor_faults_now
+        if faulty == self._faulty:
+            return
+        for name, why in faulty.items():
+            if name not in self._faulty:
+                self._emit("unhealthy", f"{SENSOR_LABELS[name]} unhealthy: {why}")
+        for name in self._faulty:
+            if name not in faulty:
+                self._emit("healthy", f"{SENSOR_LABELS[name]} healthy again")
+        self._faulty = faulty
 
     def _before_tick(self, sim: Simulation) -> None:
         if self._offboard:
@@ -649,3 +675,9 @@ def _altitude(alt_m: float, name: str) -> float:
     if not (isinstance(alt_m, int | float) and math.isfinite(alt_m) and 0.0 < alt_m <= MAX_TAKEOFF_ALT_M):
         raise Refused(f"{name}: must be a height in (0, {MAX_TAKEOFF_ALT_M:g}] m, got {alt_m!r}")
     return float(alt_m)
+
+
+def _check_settings(settings: SimSettings) -> None:
+    """What a flight would refuse at its arm, refused at once (SimEstimatorError)."""
+    if settings.estimator.kind is EstimatorKind.EKF:
+        check_outages(settings.faults.outages, settings.fsm.ground_time_s, settings.fsm.ts_s)

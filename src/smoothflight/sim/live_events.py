@@ -48,7 +48,8 @@ class LiveEvent:
     t_s: float
     """Boot time (simulated) of the event."""
     kind: str
-    """"transition" | "reached" | "completed" | "landed" | "disarmed" | "lost" | "notice"."""
+    """"transition" | "reached" | "completed" | "landed" | "disarmed" | "lost" | "notice", or a
+    sensor's health changed: "unhealthy" | "healthy"."""
     text: str
     waypoint: int = -1
     """For "reached": the mission waypoint's index (0 = the ground start)."""

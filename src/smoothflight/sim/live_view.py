@@ -3,7 +3,8 @@
 :class:`VehicleView` holds the vehicle's state and derives, without changing it, everything a
 ground station reads (sim/live.py's ``LiveVehicle`` adds the clock's ticks and the commands):
 positions of the skids in the mission's local NED frame, SI units, the flight mode from the FSM
-state and the command in force (docs/live.md, "Modes").
+state and the command in force (docs/live.md, "Modes"), and its sensors as the flight's faults
+leave them (sim/sensor_health.py, sim/live_gps.py).
 """
 
 from __future__ import annotations
@@ -18,10 +19,14 @@ from smoothflight.fsm import Mode
 from smoothflight.mission import Mission
 from smoothflight.plant import params as prm
 from smoothflight.plant import state as st
+from smoothflight.sensors import load_sensor_params
+from smoothflight.sim.estimator import sensor_seed
 from smoothflight.sim.live_events import FlightMode, LandedState
+from smoothflight.sim.live_gps import GpsReading, LiveGps
 from smoothflight.sim.live_reference import Reference
 from smoothflight.sim.loop import SimSettings, Simulation
 from smoothflight.sim.metrics import ned_velocity_at
+from smoothflight.sim.sensor_health import SENSORS, SensorFaults, sensor_faults
 from smoothflight.trajectory.plan import Plan
 
 __all__ = ["GROUND_MODES", "ON_SKIDS_M", "ON_SKIDS_MPS", "Task", "VehicleView"]
@@ -65,6 +70,7 @@ class VehicleView:
         self._pilot_mode: FlightMode | None = None
         self.lost = ""
         """"" or why the flight was lost (the vehicle stopped, commands that fly refused)."""
+        self._sensing: tuple[SimSettings, SensorFaults, LiveGps] | None = None
 
     @property
     def time_s(self) -> float:
@@ -146,11 +152,47 @@ class VehicleView:
             return None
         return (float(estimate[st.X]), float(estimate[st.Y]), float(estimate[st.Z] + self._p[prm.CG_HEIGHT]))
 
+    def _sensors(self) -> tuple[SensorFaults, LiveGps]:
+        """The sensor faults and the GPS receiver of the settings in force (a flight's while armed)."""
+        sensing = self._sensing
+        if sensing is None or sensing[0] is not self._settings:
+            settings = self._settings
+            faults = sensor_faults(settings.faults, self.ts)
+            sensors = settings.estimator.sensors or load_sensor_params()
+            gravity, cg_height = float(self._p[prm.GRAVITY]), float(self._p[prm.CG_HEIGHT])
+            receiver = LiveGps(
+                sensors, sensor_seed(settings.seed), gravity, cg_height, settings.faults, faults, self.ts
+            )
+            sensing = self._sensing = (settings, faults, receiver)
+        return sensing[1], sensing[2]
+
+    @property
+    def sensor_faults_now(self) -> dict[str, str]:
+        """The sensors a fault makes unavailable or wrong at the last tick flown → why
+        (sim/sensor_health.py); none while disarmed (faults belong to a flight)."""
+        sim = self._sim
+        if sim is None or sim.k == 0:
+            return {}
+        return self._sensors()[0].faulty(sim.k - 1)
+
     @property
     def sensors_healthy(self) -> dict[str, bool]:
-        """The simulated sensors are always present and healthy (faults act on the state, not on
-        these flags)."""
-        return {name: True for name in ("gps", "gyro", "accel", "mag", "baro")}
+        """Each simulated sensor: False while a fault makes it unavailable or wrong."""
+        faulty = self.sensor_faults_now
+        return {name: name not in faulty for name in SENSORS}
+
+    @property
+    def gps_reading(self) -> GpsReading:
+        """The GPS fix delivered by now (sim/live_gps.py)."""
+        receiver = self._sensors()[1]
+        sim = self._sim
+        if sim is not None:
+            tick = receiver.measured_tick(sim.k - 1)
+            if tick >= 0:
+                return receiver.reading(tick, sim.state_at(tick), (self._arm_tick + tick) * self.ts, True)
+        now = self._tick if sim is None else self._arm_tick
+        tick = max(receiver.measured_tick(now), 0)
+        return receiver.reading(tick, self._rest, tick * self.ts, False)
 
     @property
     def current_waypoint(self) -> int:

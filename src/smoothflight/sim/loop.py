@@ -68,7 +68,7 @@ from smoothflight.sim import faults as flt
 from smoothflight.sim.configurations import CONFIGURATIONS
 from smoothflight.sim.estimator import EstimatorSettings, start_estimator
 from smoothflight.sim.health import HealthLimits, HealthState, health_step
-from smoothflight.sim.log import WIND_START, FlightLog, empty_table
+from smoothflight.sim.log import STATE_START, WIND_START, FlightLog, empty_table
 from smoothflight.sim.metrics import REFERENCE_OFFSET_KEY
 from smoothflight.sim.ordinary import OrdinaryRun
 from smoothflight.sim.tick import (
@@ -453,7 +453,7 @@ class Simulation:
         out = self._out = self._fsm.outputs
         self.x = st.ground_state(p, out.x, out.y, psi_rad=out.psi)
         self._estimator = start_estimator(
-            settings.estimator, settings.seed, p, ts, settings.fsm.ground_time_s, rows, offset
+            settings.estimator, settings.seed, p, ts, settings.fsm.ground_time_s, rows, offset, faults.outages
         )
         self._ap = AutopilotState(config, out.m0)
         self._controls = np.zeros(st.N_CONTROLS)
@@ -580,6 +580,12 @@ class Simulation:
             return None
         row = self._estimator.table[self.k - 1, :st.N_STATE]
         return None if math.isnan(row[st.X]) else row.copy()
+
+    def state_at(self, k: int) -> np.ndarray:
+        """x(t_k) of a tick already flown (0 <= k < :attr:`k`), as its log row holds it (a copy)."""
+        if not 0 <= k < self.k:
+            raise SimError(f"state_at: tick {k} has not been flown (ticks 0 to {self.k - 1} have)")
+        return self._table[k, STATE_START:STATE_START + st.N_STATE].copy()
 
     def place(self, x_m: float, y_m: float, psi_rad: float, fuel_kg: float) -> None:
         """Before the first tick: the vehicle rests at (x, y) with heading ψ and ``fuel_kg`` on
