@@ -83,11 +83,14 @@ def free_udp_port() -> int:
 
 
 @contextmanager
-def serve_process(args: list[str], timeout_s: float = 120.0) -> Iterator[subprocess.Popen]:
-    """``smoothflight serve ARGS`` as a process of its own; SIGTERM on leaving if still running."""
+def serve_process(
+    args: list[str], timeout_s: float = 120.0, quiet: bool = True
+) -> Iterator[subprocess.Popen]:
+    """``smoothflight serve ARGS`` as a process of its own (``--quiet`` unless not ``quiet``: then
+    its status lines on stderr); SIGTERM on leaving if still running."""
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))
     process = subprocess.Popen(
-        [sys.executable, "-m", "smoothflight.cli.main", "serve", *args, "--quiet"],
+        [sys.executable, "-m", "smoothflight.cli.main", "serve", *args, *(["--quiet"] if quiet else [])],
         env=env, stderr=subprocess.PIPE, text=True,
     )
     try:
