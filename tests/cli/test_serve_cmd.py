@@ -23,6 +23,9 @@ from tests.link.station import free_udp_port, port_of, station
     (["--sysid", "256"], "--sysid: must be within 1 to 255"),
     (["--max-time", "-1"], "--max-time: must be finite and >= 0"),
     (["--log", "out.txt"], "--log: out.txt: the file must end in .csv or .npz"),
+    (["--sensor-outage", "sensor=gps,t=x"], "--sensor-outage: t must be a number, got 'x'"),
+    (["--sensor-outage", "sensor=mag,t=0.5", "--estimator", "ekf"],
+     "estimator: a mag outage at 0.5 s starts"),
 ])
 def test_bad_options_are_one_line_and_exit_2(args, message, capsys):
     assert main(["serve", *args]) == 2

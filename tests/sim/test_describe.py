@@ -20,6 +20,7 @@ from smoothflight.sim.faults import (
     Faults,
     PowerLoss,
     Saturation,
+    SensorOutage,
     StateBias,
     StateNoise,
     StuckActuator,
@@ -34,6 +35,7 @@ FAULTS = Faults(
     power_loss=PowerLoss(25.0, 0.6),
     noise=StateNoise(position_m=0.5, attitude_rad=math.radians(2.0)),
     bias=StateBias((("z", 0.5), ("psi", math.radians(5.0))), 8.0),
+    outages=(SensorOutage("gps", 15.0, 4.0), SensorOutage("mag", 50.0)),
 )
 EXPECTED = [
     ("gusts", 20.0, "gust 4 m/s (step) from 90°, -30° elevation at 20 s, held 3 s", "gust"),
@@ -44,6 +46,8 @@ EXPECTED = [
     ("bias", 8.0, "state bias z +0.5 m, psi +5° from 8 s", "bias"),
     ("stuck", 30.0, "δ_lat servo stuck where it was from 30 s", "δ_lat stuck"),
     ("stuck", 40.0, "δ_ped servo stuck at 0.25 from 40 s", "δ_ped stuck"),
+    ("outages", 15.0, "gps outage from 15 s for 4 s", "gps out"),
+    ("outages", 50.0, "mag outage from 50 s to the end", "mag out"),
 ]
 
 

@@ -78,6 +78,13 @@ def test_a_safe_landing_leads_with_why_and_names_the_fault_and_the_touchdown(tmp
         (["--manual", "5:3"], "--manual: needs 0 <= T0 < T1"),
         (["--log", "out.txt"], "--log: out.txt: the file must end in .csv or .npz"),
         (["--plot", "out.jpg"], "--plot: out.jpg: the file must end in .png, .svg or .pdf"),
+        (["--sensor-outage", "sensor=imu,t=5"],
+         "--sensor-outage: unknown sensor 'imu' (choose from gps, mag, baro)"),
+        (["--sensor-outage", "sensor=gps"], "--sensor-outage: 'sensor=gps': missing t"),
+        (["--sensor-outage", "sensor=gps,t=5,duration=0"],
+         "--sensor-outage: sensor outage: duration_s: must be > 0"),
+        (["--sensor-outage", "sensor=baro,t=1", "--estimator", "ekf"],
+         "estimator: a baro outage at 1 s starts before the readings at rest are taken: start it at 2.02 s"),
     ],
 )
 def test_bad_input_is_one_line_exit_2_and_writes_nothing(tmp_path, capsys, args, message):

@@ -126,6 +126,13 @@ def fault_notes(meta: Mapping[str, Any]) -> tuple[FaultNote, ...]:
                 f"δ_{channel} stuck",
             )
         )
+    for outage in faults.get("outages", ()):
+        start, duration = float(outage["start_s"]), float(outage["duration_s"])
+        sensor = str(outage["sensor"])
+        span = f"for {_seconds(duration)}" if math.isfinite(duration) else "to the end"
+        notes.append(
+            FaultNote("outages", start, f"{sensor} outage from {_seconds(start)} {span}", f"{sensor} out")
+        )
     return tuple(notes)
 
 
