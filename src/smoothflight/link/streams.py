@@ -225,7 +225,6 @@ class Telemetry:
             m.MAVLINK_MSG_ID_POSITION_TARGET_LOCAL_NED: self.position_target_local_ned,
         }
         self._geodesy = LocalGeodesy(home)
-        self._gps_geodesy = LocalGeodesy(home)
         self._home_e7 = (round(home.lat_deg * 1e7), round(home.lon_deg * 1e7))
 
     def has(self, msg_id: int) -> bool:
@@ -366,7 +365,8 @@ class Telemetry:
                 t_us, m.GPS_FIX_TYPE_NO_FIX, 0, 0, 0, UINT16_MAX, UINT16_MAX, UINT16_MAX, UINT16_MAX, 0
             )
         x, y, z = gps.position_ned_m
-        lat, lon = self._gps_geodesy.lat_lon_deg(x, y)
+        # The position's anchor serves the fix too: the fix is metres from the position, not tens.
+        lat, lon = self._geodesy.lat_lon_deg(x, y)
         vx, vy, _ = gps.velocity_ned_mps
         course = math.degrees(math.atan2(vy, vx)) % 360.0
         alt_mm = round((self.home.alt_amsl_m - z) * 1000.0)

@@ -222,6 +222,8 @@ class LiveVehicle(VehicleView):
 
     def _watch_sensors(self) -> None:
         """A sensor that turns faulty or recovers is told ("unhealthy", "healthy" events)."""
+        if not self._faulty and not self._sensors()[0].windows:
+            return  # every tick of a flight without sensor faults comes here
         faulty = self.sensor_faults_now
         if faulty == self._faulty:
             return
