@@ -4,10 +4,11 @@ change, an arm, a takeoff and a landing, each checked on the vehicle's side by a
 
 MAVProxy runs headless (no console, map or GUI module; only its param, mode, arm and cmdlong
 modules) on a loopback port chosen free at run time. It reads its commands from a pipe once it
-has the vehicle's parameters; ``--cmd`` would run them before it is connected. The vehicle speaks
-ArduPilot Copter, the autopilot MAVProxy's ``mode`` command is written for: on PX4 the command
-passes pymavlink's (base, main, sub) mode tuple as one COMMAND_LONG parameter and fails before
-anything is sent (MAVProxy 1.8.75, pymavlink 2.4.50)."""
+has the vehicle's parameters; ``--cmd`` would run them before it is connected. The full flight is
+flown on the ArduPilot Copter flavour, the autopilot MAVProxy's ``mode`` command is written for: on
+PX4 the command passes pymavlink's (base, main, sub) mode tuple as one COMMAND_LONG parameter and
+fails before anything is sent (MAVProxy 1.8.75, pymavlink 2.4.50), so there the mode is changed
+with MAVProxy's generic ``long DO_SET_MODE``."""
 
 from __future__ import annotations
 
@@ -20,7 +21,7 @@ import time
 
 import pytest
 
-from tests.link.station import command, free_udp_port, heartbeat, mavutil, serving, station
+from tests.link.station import custom_mode, free_udp_port, heartbeat, mavutil, serving, station
 
 pytest.importorskip("MAVProxy")
 
@@ -136,12 +137,14 @@ def test_mavproxy_sets_a_parameter_changes_modes_and_flies_a_takeoff_and_landing
         gcs.close()
 
 
-def test_on_px4_mavproxy_sets_a_parameter_and_arms():
+def test_on_px4_mavproxy_sets_a_parameter_arms_and_changes_the_mode_by_command_long():
+    """PX4's mode by MAVProxy's ``long DO_SET_MODE base main sub`` (its ``mode`` command fails,
+    module docstring): AUTO.TAKEOFF climbs to the MIS_TAKEOFF_ALT set before."""
     gcs = station()
     port = free_udp_port()
     proxy = Proxy(port)
     try:
-        args = ["--speedup", "5", "--max-time", "30", "--link", f"udpout:127.0.0.1:{port}"]
+        args = ["--speedup", "5", "--max-time", "60", "--link", f"udpout:127.0.0.1:{port}"]
         with serving(args, [gcs], TIMEOUT_S):
             heartbeat(gcs)
             proxy.wait_for(PARAMETERS_FETCHED)
@@ -152,7 +155,15 @@ def test_on_px4_mavproxy_sets_a_parameter_and_arms():
                 time.sleep(0.2)
             proxy.send("arm throttle")
             wait_heartbeat(gcs, lambda hb: hb.base_mode & M.MAV_MODE_FLAG_SAFETY_ARMED)
-            assert command(gcs, M.MAV_CMD_COMPONENT_ARM_DISARM, 0).result == M.MAV_RESULT_ACCEPTED
+            proxy.send(f"long DO_SET_MODE {M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED} 4 2")  # AUTO.TAKEOFF
+            wait_heartbeat(gcs, lambda hb: hb.custom_mode == custom_mode(4, 2))
+            deadline = time.monotonic() + TIMEOUT_S
+            while True:
+                position = gcs.recv_match(type="GLOBAL_POSITION_INT", blocking=True, timeout=0.5)
+                if position is not None and position.relative_alt > 5800:
+                    break
+                assert time.monotonic() < deadline, "the vehicle never climbed to the 6 m set"
+            wait_heartbeat(gcs, lambda hb: hb.custom_mode == custom_mode(4, 3))  # holds at the top
     finally:
         proxy.close()
         gcs.close()

@@ -46,13 +46,12 @@ from smoothflight.sim.live_plans import return_plan, speed_plan, takeoff_plan
 from smoothflight.sim.live_reference import Reference, brake_step, outputs, posctl_step
 from smoothflight.sim.live_view import ON_SKIDS_M, Task, VehicleView
 from smoothflight.sim.loop import EndReason, Flight, SimSettings, Simulation
+from smoothflight.sim.sensor_health import SENSOR_LABELS
 from smoothflight.trajectory.feasibility import flyable_plan
 from smoothflight.trajectory.plan import Plan, PlanOptions
 
 __all__ = ["STICK_TIMEOUT_S", "FlightMode", "LandedState", "LiveEvent", "LiveVehicle", "Refused"]
 
-SENSOR_LABELS = {"gps": "GPS", "gyro": "gyro", "accel": "accelerometer", "mag": "magnetometer",
-                 "baro": "barometer"}
 STICK_TIMEOUT_S = 1.0
 """MANUAL or POSCTL without stick input for this long (simulated) holds position."""
 MANUAL_AUTHORITY = 0.1

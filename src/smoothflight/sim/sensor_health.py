@@ -24,10 +24,13 @@ from dataclasses import dataclass
 
 from smoothflight.sim.faults import Faults, tick_of
 
-__all__ = ["BIASED_SENSOR", "SENSORS", "SensorFaults", "sensor_faults"]
+__all__ = ["BIASED_SENSOR", "SENSORS", "SENSOR_LABELS", "SensorFaults", "sensor_faults"]
 
 SENSORS = ("gps", "gyro", "accel", "mag", "baro")
 """The vehicle's sensors, by the names SYS_STATUS's bits are mapped from (link/streams.py)."""
+SENSOR_LABELS = {"gps": "GPS", "gyro": "gyro", "accel": "accelerometer", "mag": "magnetometer",
+                 "baro": "barometer"}
+"""How a sensor is named in the vehicle's messages."""
 
 BIASED_SENSOR = {
     "x": "gps", "y": "gps", "u": "gps", "v": "gps", "w": "gps", "z": "baro",
