@@ -57,8 +57,6 @@ HAT = slice(HAT_START, HAT_START + st.N_STATE)
 ERROR = slice(ERROR_START, ERROR_START + len(ERROR_COLUMNS))
 HEIGHT_COLUMN = ESTIMATE_INDEX["height_agl"]
 NEES_COLUMN = ESTIMATE_INDEX["nees"]
-OUTAGE_READINGS = {"gps": "gps", "mag": "magnetometer", "baro": "barometer"}
-"""``SensorOutage.sensor`` → the field of ``SensorReadings`` it empties."""
 
 
 class SimEstimatorError(SmoothflightError):
@@ -135,7 +133,7 @@ class LoopEstimator:
                 f"it needs {needed} ticks at rest for one GPS fix ({sensors.gps.latency_s:g} s latency)"
             )
         check_outages(outages, ground_time_s, ts_s)
-        self._outages = tuple((OUTAGE_READINGS[o.sensor], *o.ticks(ts_s)) for o in outages)
+        self._outages = tuple((o.sensor, *o.ticks(ts_s)) for o in outages)
         self.sensors = sensors
         self.params = params
         self.gravity_m_s2 = float(params[prm.GRAVITY])
@@ -160,9 +158,13 @@ class LoopEstimator:
         before = self.suite
         self.suite, readings = sense(self.sensors, before, truth)
         if self._outages:
-            silenced = [name for name, first, end in self._outages if first <= k < end]
-            if silenced:
-                readings = replace(readings, **dict.fromkeys(silenced))
+            out = {sensor for sensor, first, end in self._outages if first <= k < end}
+            if out:
+                readings = replace(
+                    readings, gps=None if "gps" in out else readings.gps,
+                    magnetometer=None if "mag" in out else readings.magnetometer,
+                    barometer=None if "baro" in out else readings.barometer,
+                )
         if self.estimate is None:
             assert self.rest is not None, "the readings at rest are kept until the filter starts"
             if m0 in REST_MODES:
