@@ -129,9 +129,8 @@ def test_gps_raw_int_loses_its_fix_in_the_outage_only(hover_none):
 def test_gps_raw_int_is_the_truth_plus_the_models_noise(hover_none):
     """On ``--estimator none`` GLOBAL_POSITION_INT is the true state; each fix against it at its
     time of validity: per-axis errors of mean about 0 and standard deviation σ (data/sensors.yaml).
-    With n fixes the sample σ is within σ (1 ± 3 / √(2n)) with 99.7 % probability; the bound used,
-    ±25 %, is above 6 of those standard errors for the n of this flight, and the mean within
-    5 σ / √n."""
+    A sample σ of n normal values has a relative standard error of 1 / √(2n), 3.5 % for the n ≥ 400
+    fixes of this flight: the bound used, ±25 %, is over 7 of them; the mean within 5 σ / √n."""
     gps_model = load_sensor_params().gps
     sigma_h, sigma_v = gps_model.position_noise_horizontal_m, gps_model.position_noise_vertical_m
     north, east, down = [], [], []
@@ -150,7 +149,7 @@ def test_gps_raw_int_is_the_truth_plus_the_models_noise(hover_none):
         assert fix.eph == round(100 * math.sqrt(2) * sigma_h) and fix.epv == round(100 * sigma_v)
         assert fix.h_acc == round(1000 * math.sqrt(2) * sigma_h) and fix.v_acc == round(1000 * sigma_v)
     count = len(north)
-    assert count >= 150  # 5 Hz over a flight of over 30 s
+    assert count >= 400  # 5 Hz over the flight, from the arm to the disarm
     for errors, sigma in ((north, sigma_h), (east, sigma_h), (down, sigma_v)):
         assert abs(statistics.fmean(errors)) < 5 * sigma / math.sqrt(count)
         assert 0.75 * sigma < statistics.pstdev(errors) < 1.25 * sigma
