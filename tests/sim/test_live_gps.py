@@ -10,9 +10,10 @@ import smoothflight.sim.estimator as estimator_module
 from smoothflight.example_missions import example
 from smoothflight.formats import load_mission
 from smoothflight.plant import params as prm
+from smoothflight.plant import state as st
 from smoothflight.sensors import load_sensor_params
 from smoothflight.sim.estimator import EstimatorKind, EstimatorSettings
-from smoothflight.sim.faults import Faults, SensorOutage
+from smoothflight.sim.faults import Faults, SensorOutage, StateBias
 from smoothflight.sim.live import LiveVehicle
 from smoothflight.sim.live_gps import SATELLITES
 from smoothflight.sim.loop import SimSettings
@@ -75,3 +76,29 @@ def test_in_an_outage_the_ekf_gets_no_fix_and_the_receiver_reports_none(monkeypa
         assert math.isnan(reading.position_ned_m[0]) != reading.fix
     lost = [r for _, r, _ in rows if not r.fix]
     assert len(lost) >= 2.0 / 0.02 - 10  # the window, less the last fix's age at its start
+
+
+def test_a_bias_on_x_is_in_the_fix_from_its_start_and_clears_the_gps_bit():
+    """Two flights on the true state, one with x biased by 3 m from 4 s: each fix less the truth of
+    its tick is the same draw of noise in both (same sensor seed and tick), plus 3 m in the biased
+    one once the bias has started."""
+    def fixes(faults: Faults) -> list:
+        vehicle = LiveVehicle(SimSettings(faults=faults), load_mission(example("hover")))
+        vehicle.start_mission()
+        out = []
+        for _ in range(400):
+            vehicle.step()
+            reading = vehicle.gps_reading
+            tick = round(reading.valid_s / 0.02)
+            out.append((tick, reading.position_ned_m[0] - vehicle._sim.state_at(tick)[st.X],
+                        vehicle.sensors_healthy["gps"]))
+        return out
+
+    plain, biased = fixes(Faults()), fixes(Faults(bias=StateBias((("x", 3.0),), 4.0)))
+    assert [t for t, _, _ in plain] == [t for t, _, _ in biased]
+    for (tick, error, healthy), (_, biased_error, _) in zip(plain, biased, strict=True):
+        assert healthy
+        shift = 3.0 if tick >= 200 else 0.0
+        assert biased_error - error == pytest.approx(shift, abs=1e-9)
+    # Entry i is read after tick i was flown; 4 s is tick 200.
+    assert [h for _, _, h in biased][198:202] == [True, True, False, False]
