@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 import statistics
 import time
+from importlib import resources
 
 import pymap3d
 import pytest
@@ -153,3 +154,17 @@ def test_gps_raw_int_is_the_truth_plus_the_models_noise(hover_none):
     for errors, sigma in ((north, sigma_h), (east, sigma_h), (down, sigma_v)):
         assert abs(statistics.fmean(errors)) < 5 * sigma / math.sqrt(count)
         assert 0.75 * sigma < statistics.pstdev(errors) < 1.25 * sigma
+
+
+def test_without_the_ekf_the_receiver_is_the_sensor_files(tmp_path):
+    """``serve --sensors`` on the true state: GPS_RAW_INT's accuracy is the file's GPS model."""
+    model = load_sensor_params()
+    text = resources.files("smoothflight").joinpath("data", "sensors.yaml").read_text()
+    noisy = tmp_path / "noisy.yaml"
+    noisy.write_text(text.replace("position_noise_horizontal_m: 1.0", "position_noise_horizontal_m: 3.0"))
+    assert model.gps.position_noise_horizontal_m == 1.0
+    gcs = station()
+    with serving(["--sensors", str(noisy), "--speedup", "max", "--max-time", "3"], [gcs], 60.0) as served:
+        fix = gcs.recv_match(type="GPS_RAW_INT", blocking=True, timeout=30)
+        assert served.join(30.0) == 0
+    assert fix is not None and fix.h_acc == round(1000 * math.sqrt(2) * 3.0)

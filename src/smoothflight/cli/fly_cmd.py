@@ -148,15 +148,16 @@ def parse_manual(texts: list[str]) -> tuple[tuple[float, float], ...]:
     return tuple(windows)
 
 
-def parse_estimator(args: argparse.Namespace) -> EstimatorSettings:
-    """``--estimator`` and, with ekf, ``--sensors``."""
+def parse_estimator(args: argparse.Namespace, sensors_need_ekf: bool = True) -> EstimatorSettings:
+    """``--estimator`` and ``--sensors``: with ekf only unless not ``sensors_need_ekf`` (serve's
+    sensors are simulated for its telemetry either way)."""
     kinds = [kind.value for kind in EstimatorKind]
     if args.estimator not in kinds:
         raise UsageError(
             f"--estimator: unknown estimator {args.estimator!r} (choose one of {', '.join(kinds)})"
         )
     kind = EstimatorKind(args.estimator)
-    if args.sensors is not None and kind is EstimatorKind.NONE:
+    if args.sensors is not None and kind is EstimatorKind.NONE and sensors_need_ekf:
         raise UsageError("--sensors: only used with --estimator ekf")
     sensors = load_sensor_params(args.sensors) if args.sensors is not None else None
     return EstimatorSettings(kind, sensors)

@@ -105,7 +105,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--estimator", default=EstimatorKind.NONE.value, metavar="|".join(k.value for k in EstimatorKind),
         help="what the FSM and autopilot fly on: none (the true state; default) or ekf",
     )
-    parser.add_argument("--sensors", metavar="FILE.yaml", help="sensor parameters for --estimator ekf")
+    parser.add_argument(
+        "--sensors", metavar="FILE.yaml",
+        help="sensor parameters: the EKF's and, with or without it, the GPS receiver's of GPS_RAW_INT",
+    )
     add_vehicle_arguments(parser)
     add_fault_arguments(parser)
     parser.add_argument(
@@ -197,7 +200,7 @@ def run(args: argparse.Namespace) -> int:
         wind_mps=parse_wind(args.wind),
         seed=parse_seed(args.seed),
         fsm=fsm_config_from_args(args),
-        estimator=parse_estimator(args),
+        estimator=parse_estimator(args, sensors_need_ekf=False),
         faults=faults_from_args(args),
     )
     vehicle_model = vehicle_from_args(args)
