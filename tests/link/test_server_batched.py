@@ -16,6 +16,7 @@ from smoothflight.link.links import DATAGRAM_BYTES, open_link, parse_link
 from smoothflight.link.server import VehicleServer
 from smoothflight.link.streams import PX4_SITL_HOME
 from smoothflight.sim.configurations import configuration
+from smoothflight.sim.faults import Faults, SensorOutage
 from smoothflight.sim.live import LiveVehicle
 from smoothflight.sim.loop import SimSettings
 
@@ -33,10 +34,11 @@ def tlog_records(tlog: bytes, origin_us: int) -> list[tuple[int, bytes]]:
     return records
 
 
-def served_flight(name: str, batched: bool) -> list[tuple[int, bytes]]:
+def served_flight(name: str, batched: bool, faults: Faults | None = None) -> list[tuple[int, bytes]]:
     """The telemetry log of ``name`` flown from arm to disarm with no client on the link."""
     mission = load_mission(example(name))
-    vehicle = LiveVehicle(SimSettings(seed=0, wind_mps=1.0), mission, configuration("sr").options())
+    settings = SimSettings(seed=0, wind_mps=1.0, faults=faults or Faults())
+    vehicle = LiveVehicle(settings, mission, configuration("sr").options())
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sink:
         sink.bind(("127.0.0.1", 0))
         link = open_link(parse_link(f"udpout:127.0.0.1:{sink.getsockname()[1]}"), 1)
@@ -60,6 +62,20 @@ def test_batched_runs_send_the_packets_of_a_tick_by_tick_run(name):
     batched = served_flight(name, batched=True)
     kinds = {m.MAVLink(None).parse_char(packet).get_type() for _, packet in reference}
     assert {"ATTITUDE", "GLOBAL_POSITION_INT", "VFR_HUD", "SERVO_OUTPUT_RAW", "EXTENDED_SYS_STATE"} <= kinds
+    assert len(batched) == len(reference)
+    for k, (got, want) in enumerate(zip(batched, reference, strict=True)):
+        assert got == want, f"record {k}"
+
+
+def test_a_sensor_fault_inside_a_run_is_shown_at_its_ticks():
+    # A GPS outage of 0.3 s, shorter than a run and starting inside one: the health bits, the GPS
+    # fixes and the STATUSTEXTs of its start and end at the ticks a tick-by-tick run sends them.
+    faults = Faults(outages=(SensorOutage("gps", 12.37, 0.3),))
+    reference = served_flight("hover", batched=False, faults=faults)
+    batched = served_flight("hover", batched=True, faults=faults)
+    messages = [m.MAVLink(None).parse_char(packet) for _, packet in reference]
+    texts = [msg.text for msg in messages if msg.get_type() == "STATUSTEXT"]
+    assert "GPS unhealthy: outage" in texts and "GPS healthy again" in texts
     assert len(batched) == len(reference)
     for k, (got, want) in enumerate(zip(batched, reference, strict=True)):
         assert got == want, f"record {k}"

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, NamedTuple
 from smoothflight.control.manual import Sticks
 from smoothflight.plant import state as st
 from smoothflight.sim.live_events import FlightMode, LandedState
+from smoothflight.sim.live_gps import GpsReading
 from smoothflight.sim.live_offboard import Setpoints
 from smoothflight.sim.live_view import attitude_of, on_skids, skid_position, velocity_of
 
@@ -26,13 +27,15 @@ __all__ = ["Shown"]
 
 
 class Shown(NamedTuple):
-    """The vehicle at boot time ``time_s``: plant state ``x`` (c.g., ``plant.state`` order) and the
-    sticks δ the tick before applied; modes, arming and health as ``vehicle`` shows them now.
+    """The vehicle at boot time ``time_s``, after ``k`` ticks of its flight: plant state ``x`` (c.g.,
+    ``plant.state`` order) and the sticks δ the tick before applied; the sensors' health and the GPS
+    fix of that tick; modes and arming as ``vehicle`` shows them now.
     (An immutable tuple rather than a frozen dataclass: one is made per tick a stream is due at,
     some twenty per simulated second, and a tuple is made several times faster.)"""
 
     vehicle: LiveVehicle
     time_s: float
+    k: int
     x: tuple[float, ...]
     controls: Sticks
 
@@ -89,7 +92,11 @@ class Shown(NamedTuple):
 
     @property
     def sensors_healthy(self) -> dict[str, bool]:
-        return self.vehicle.sensors_healthy
+        return self.vehicle.sensors_healthy_at(self.k)
+
+    @property
+    def gps_reading(self) -> GpsReading:
+        return self.vehicle.gps_reading_at(self.k)
 
     @property
     def setpoints(self) -> Setpoints:
