@@ -29,7 +29,7 @@ from smoothflight.errors import SmoothflightError
 from smoothflight.mission import Mission
 from smoothflight.plant.params import XCellParams
 from smoothflight.sim.describe import outcome
-from smoothflight.sim.log import FlightLog
+from smoothflight.sim.log import INDEX, FlightLog
 from smoothflight.sim.loop import Flight, SimSettings, fly
 from smoothflight.sim.metrics import (
     EFFORT_KEYS,
@@ -65,21 +65,33 @@ def _max(values: np.ndarray) -> float:
     return float(values.max()) if values.size else math.nan
 
 
+def _squared_distance(
+    x: np.ndarray, y: np.ndarray, z: np.ndarray, x0: np.ndarray | float, y0: np.ndarray | float,
+    z0: np.ndarray | float,
+) -> np.ndarray:
+    """|p − p₀|² per sample, summed in the order ``numpy.linalg.norm`` sums a row of three."""
+    dx, dy, dz = x - x0, y - y0, z - z0
+    return (dx * dx + dy * dy) + dz * dz
+
+
 def log_figures(log: FlightLog, mission: Mission) -> dict[str, float]:
     """Every figure of ``FIGURES`` but ``flight_time_s`` from a flight's log (module docstring)."""
     metrics = flight_metrics(log)
-    mask = flight_samples(log)
+    rows = log.data[flight_samples(log)]
     offset = float(log.meta[REFERENCE_OFFSET_KEY])
-    flown = np.column_stack([log["x"], log["y"], log["z"] + offset])[mask]
-    reference = np.column_stack([log["x_fsm"], log["y_fsm"], log["z_fsm"]])[mask]
+    x, y, z = rows[:, INDEX["x"]], rows[:, INDEX["y"]], rows[:, INDEX["z"]] + offset
     figures = {f"E_{key}": metrics.E[key] for key in ERROR_KEYS}
     figures["position_error_m"] = metrics.position_error_m
-    figures["max_deviation_m"] = _max(np.linalg.norm(flown - reference, axis=1))
-    figures["max_roll_rad"] = _max(np.abs(log["phi"][mask]))
-    figures["max_pitch_rad"] = _max(np.abs(log["theta"][mask]))
-    waypoints = np.array([w.position for w in mission.waypoints], dtype=float)
-    if len(flown):
-        gaps = np.linalg.norm(flown[:, None, :] - waypoints[None, :, :], axis=2).min(axis=0)
+    # Squared distances, one square root at the extreme: √ is monotonic and correctly rounded, so
+    # the figure is the one the largest (smallest) distance gives, without a root per sample.
+    figures["max_deviation_m"] = math.sqrt(_max(_squared_distance(
+        x, y, z, rows[:, INDEX["x_fsm"]], rows[:, INDEX["y_fsm"]], rows[:, INDEX["z_fsm"]]
+    )))
+    figures["max_roll_rad"] = _max(np.abs(rows[:, INDEX["phi"]]))
+    figures["max_pitch_rad"] = _max(np.abs(rows[:, INDEX["theta"]]))
+    waypoints = [w.position for w in mission.waypoints]
+    if len(rows):
+        gaps = np.array([math.sqrt(float(_squared_distance(x, y, z, *w).min())) for w in waypoints])
         figures["wp_gap_max_m"] = float(gaps.max())
         figures["wp_misses"] = float(np.count_nonzero(gaps > WP_MISS_M))
     else:

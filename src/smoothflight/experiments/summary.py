@@ -106,7 +106,10 @@ def _by_config(results: Sequence[McResult], configs: Sequence[str]) -> dict[str,
 
 def distribution_figure(groups: dict[str, list[McResult]], cumulative: bool) -> Figure:
     """CDFs (``cumulative``) or histograms of ``PLOTTED``, one panel each, a line per configuration."""
-    figure = Figure(figsize=(11, 6.5), dpi=DPI, layout="constrained")
+    figure = Figure(figsize=(11, 6.5), dpi=DPI)
+    # Fixed margins: a layout engine would measure every tick label first, a second rendering of
+    # the figure that costs more than the first.
+    figure.subplots_adjust(left=0.06, right=0.99, bottom=0.075, top=0.93, wspace=0.24, hspace=0.28)
     panels = figure.subplots(2, 3).ravel()
     for axes, name in zip(panels, PLOTTED, strict=True):
         label, unit, scale = DISPLAY[name]
