@@ -207,15 +207,20 @@ def transition_tick(start, target, changing, gains, ticks, h_s, transition_s):
     rows (one per loop, Kp Ti Td Kd), the loops flagged in ``changing`` blended from ``start``,
     the others at ``target``; True once the transition is over (the gains are ``target``'s).
     The same arithmetic as :func:`hermite_blend` and ``_blend``."""
+    # Element by element: an array slice assignment compiles numba's shape check and the
+    # formatting of its error message, seconds of compile time for four copies of four numbers.
     tau = ticks * h_s / transition_s if transition_s > 0.0 else 1.0
     loops = target.shape[0]
     if tau >= 1.0:
-        gains[:loops] = target
+        for j in range(loops):
+            for i in range(4):
+                gains[j, i] = target[j, i]
         return True
     h = ((HERMITE_ALPHA0[0] * tau + HERMITE_ALPHA0[1]) * tau + HERMITE_ALPHA0[2]) * tau + HERMITE_ALPHA0[3]
     for j in range(loops):
         if changing[j] == 0.0:
-            gains[j, :] = target[j]
+            for i in range(4):
+                gains[j, i] = target[j, i]
             continue
         kp0, ti0, td0, kd0 = start[j, 0], start[j, 1], start[j, 2], start[j, 3]
         kp1, ti1, td1, kd1 = target[j, 0], target[j, 1], target[j, 2], target[j, 3]

@@ -36,9 +36,17 @@ from smoothflight.experiments.cache import code_fingerprint
 from smoothflight.experiments.document import Image, to_html, to_markdown
 from smoothflight.experiments.draws import Perturbed, VaryItem, apply_draws, check_items, draw
 from smoothflight.experiments.figures import save_png
-from smoothflight.experiments.outcomes import FIGURES, McJob, McResult, fly_job, log_figures, replay_flight
+from smoothflight.experiments.outcomes import (
+    FIGURES,
+    McJob,
+    McResult,
+    fly_job,
+    log_figures,
+    prepare_worker,
+    replay_flight,
+)
 from smoothflight.experiments.progress import Progress
-from smoothflight.experiments.runner import Backend, DaskCluster
+from smoothflight.experiments.runner import Backend, DaskCluster, LocalPool
 from smoothflight.experiments.runs_csv import read_runs, write_runs_csv
 from smoothflight.experiments.summary import StudyText, summary_blocks, worst_runs
 from smoothflight.mission import Mission
@@ -315,6 +323,8 @@ def run_montecarlo(
     progress = Progress(len(wanted), len(results), stream, label="montecarlo")
     progress.show()
     written = time.monotonic()
+    if jobs and isinstance(options.backend, LocalPool) and options.backend.workers > 1:
+        prepare_worker(jobs[0])
     try:
         if jobs:
             with contextlib.closing(options.backend.run(run_fn, jobs)) as finished:

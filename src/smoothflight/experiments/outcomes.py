@@ -30,7 +30,7 @@ from smoothflight.mission import Mission
 from smoothflight.plant.params import XCellParams
 from smoothflight.sim.describe import outcome
 from smoothflight.sim.log import INDEX, FlightLog
-from smoothflight.sim.loop import Flight, SimSettings, fly
+from smoothflight.sim.loop import Flight, SimSettings, Simulation, fly
 from smoothflight.sim.metrics import (
     EFFORT_KEYS,
     ERROR_KEYS,
@@ -40,7 +40,9 @@ from smoothflight.sim.metrics import (
 )
 from smoothflight.trajectory.plan import Plan
 
-__all__ = ["FIGURES", "WP_MISS_M", "McJob", "McResult", "fly_job", "log_figures", "replay_flight"]
+__all__ = [
+    "FIGURES", "WP_MISS_M", "McJob", "McResult", "fly_job", "log_figures", "prepare_worker", "replay_flight",
+]
 
 WP_MISS_M = 1.0
 """A waypoint is missed when the flown path never comes closer to it than this (m)."""
@@ -142,6 +144,14 @@ class McResult:
 def replay_flight(job: McJob) -> Flight:
     """The flight of ``job``, with its whole log."""
     return fly(job.plan, job.settings, autopilot=job.autopilot, params=job.params)
+
+
+def prepare_worker(job: McJob) -> None:
+    """Set up ``job``'s flight without flying it: what every run of a study shares is then loaded
+    in this process (the packaged vehicle and autopilot files, the turbulence filters' discrete
+    form, the compiled functions numba loads on their first call), and worker processes forked
+    from it start with it instead of each loading it again."""
+    Simulation(job.plan, job.settings, autopilot=job.autopilot, params=job.params)
 
 
 def fly_job(job: McJob) -> McResult:

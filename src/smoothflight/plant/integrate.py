@@ -96,16 +96,19 @@ def _advance(x, controls, wind_ned, h, params, lam, lam_tr, stages):
     """One sub-step with the ground constraint; returns its event bits and the inflow solutions."""
     z_rest = -params[prm.CG_HEIGHT]
     events = 0
+    # The airframe flags as run-time booleans: numba would compile the derivative and the RK4
+    # step once for each literal True and False passed.
+    free, held = bool(False), bool(True)  # noqa: UP018
     if x[st.Z] >= z_rest:
-        lam, lam_tr = derivatives_warm(x, controls, wind_ned, params, False, lam, lam_tr, stages[0], None)
+        lam, lam_tr = derivatives_warm(x, controls, wind_ned, params, free, lam, lam_tr, stages[0], None)
         # Level and at rest, body z is world down: ẇ < 0 means the rotor lifts more than weight.
         if stages[0, st.W] >= 0.0:
             lam, lam_tr = rk4_substep(
-                x, controls, wind_ned, h, params, True, lam, lam_tr, stages
+                x, controls, wind_ned, h, params, held, lam, lam_tr, stages
             )
             return events, lam, lam_tr
         events |= LIFTOFF
-    lam, lam_tr = rk4_substep(x, controls, wind_ned, h, params, False, lam, lam_tr, stages)
+    lam, lam_tr = rk4_substep(x, controls, wind_ned, h, params, free, lam, lam_tr, stages)
     if x[st.Z] >= z_rest:
         _settle(x, z_rest)
         events |= TOUCHDOWN

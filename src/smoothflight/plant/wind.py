@@ -28,7 +28,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+from numba import njit, types
 from scipy.linalg import expm
 from scipy.signal import lfilter
 
@@ -184,7 +184,8 @@ def _discrete_filters(
     for f, g, h in dryden_filters(model):
         phi, chol = _discretise(f, g, dt, math.pi)
         start = np.linalg.cholesky(_stationary_covariance(phi, chol))
-        arrays = (phi, chol, np.ascontiguousarray(h[0]), start)
+        # C order for each, the layout of ``_forming_filter``'s one signature.
+        arrays = (np.ascontiguousarray(phi), chol, np.ascontiguousarray(h[0]), start)
         for array in arrays:
             array.flags.writeable = False
         filters.append(arrays)
@@ -220,7 +221,14 @@ def _dryden(model: DrydenWind, n: int, dt: float, rng: np.random.Generator) -> n
 # as two filters summed, with the stationary start converted to its own state form; the loop keeps
 # the state-space recursion as it is discretised, with the same products in the same order.
 # No fastmath: no contraction into fused multiply-adds, so the loop rounds as plain Python floats.
-@njit(cache=True)
+_KEPT_2D, _KEPT_1D = (types.Array(types.float64, n, "C", readonly=True) for n in (2, 1))
+_FILTER = types.float64[::1](_KEPT_2D, _KEPT_2D, _KEPT_1D, types.float64[::1], types.float64[:, ::1])
+"""Φ, C and H as ``_discrete_filters`` keeps them (read-only), the start state and the noise rows:
+compiled (or loaded from the cache) when the module loads, so a process that forks workers
+hands them the compiled filter."""
+
+
+@njit(_FILTER, cache=True)
 def _forming_filter(
     phi: np.ndarray, chol: np.ndarray, h: np.ndarray, state0: np.ndarray, noise: np.ndarray
 ) -> np.ndarray:
@@ -242,7 +250,8 @@ def _forming_filter(
             for j in range(m):
                 drive += chol[i, j] * noise[k, j]
             nxt[i] = acc + drive
-        state[:] = nxt
+        for i in range(m):  # not state[:] = nxt: a slice assignment compiles a shape check (seconds)
+            state[i] = nxt[i]
     return out
 
 

@@ -156,7 +156,10 @@ def fly_ordinary(
         )
         if rotor < 0:
             break
-        scratch[:] = fsm
+        # Element by element (here and below): a slice assignment compiles numba's shape check
+        # and its error message, seconds of compile time.
+        for i in range(F_SIZE):
+            scratch[i] = fsm[i]
         ratio, z_report = x[_OMEGA] / omega_nom, x[_Z] + offset
         if not ordinary_tick(scratch, curve, machine, hover_times, ratio, contact == 1, z_report, math.nan):
             break
@@ -180,7 +183,8 @@ def fly_ordinary(
         )
         loop[L_PSI_LAST], loop[L_V_D_LAST], loop[L_HOLD] = psi, vz, hold
         rotor_ticks = rotor
-        fsm[:] = scratch
+        for i in range(F_SIZE):
+            fsm[i] = scratch[i]
         contact = 1 if flags & (ON_GROUND | TOUCHDOWN) else 0
         k += 1
         flown += 1
