@@ -260,7 +260,17 @@ wrap_pi = njit("float64(float64)", cache=True)(angles.wrap_pi)
 """``smoothflight.angles.wrap_pi`` compiled, for the cascade."""
 
 
-@njit(cache=True, inline="always")
+_LOOP_SIGNATURE = (
+    "float64(float64[:, ::1], float64[:, ::1], float64[:, ::1], int64, "
+    + "float64, " * 5 + "boolean, float64, boolean)"
+)
+"""One compiled loop for the cascade's twelve calls: without a signature numba would compile one
+for each literal loop index and flag it is called with (and inlining it, as many copies into the
+cascade, costs seconds of compile time). Compiled without numba's runtime, which would count a
+reference up and down for each array at every call."""
+
+
+@njit(_LOOP_SIGNATURE, cache=True, _nrt=False)  # type: ignore[call-overload]  # _nrt: not in numba's stubs
 def _loop(pids, gains, limits, j, h, r, y, ff, rate, measured_rate, track, tracking):
     """Loop ``j`` of the PID array, with its gains and limits rows."""
     return pid_row_update(
