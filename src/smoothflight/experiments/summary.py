@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import FuncFormatter, NullLocator
 from scipy.stats import binomtest
 
 from smoothflight.experiments.document import Block, Heading, Image, Paragraph, Table
@@ -104,6 +105,10 @@ def _by_config(results: Sequence[McResult], configs: Sequence[str]) -> dict[str,
     return {config: [r for r in results if r.config == config] for config in configs}
 
 
+def _count_label(value: float, _position: float | None) -> str:
+    return f"{value:g}"
+
+
 def distribution_figure(groups: dict[str, list[McResult]], cumulative: bool) -> Figure:
     """CDFs (``cumulative``) or histograms of ``PLOTTED``, one panel each, a line per configuration."""
     figure = Figure(figsize=(11, 6.5), dpi=DPI)
@@ -136,6 +141,11 @@ def distribution_figure(groups: dict[str, list[McResult]], cumulative: bool) -> 
         axes.set_ylabel("fraction of runs ≤ x" if cumulative else "runs (log scale)", fontsize=8)
         if not cumulative:
             axes.set_yscale("log")  # the tails, a few runs in a thousand, stay visible beside the bulk
+            # Counts as plain numbers at the decades (1, 10, 100), no minor ticks: the default
+            # 10ⁿ labels are mathtext, whose parser a fresh process builds first, and the minor
+            # ticks are a third of the figure's rendering time.
+            axes.yaxis.set_major_formatter(FuncFormatter(_count_label))
+            axes.yaxis.set_minor_locator(NullLocator())
         axes.grid(True, linewidth=0.3)
         axes.tick_params(labelsize=7)
         if axes.has_data():
