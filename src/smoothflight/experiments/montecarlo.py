@@ -346,7 +346,8 @@ def run_montecarlo(
         f"Monte Carlo: {options.mission.name}", _settings_text(options, ordered, wall, len(jobs)), replay,
         names, options.worst,
     )
-    blocks = summary_blocks(ordered, options.configs, text)
+    local = options.backend.workers if isinstance(options.backend, LocalPool) else 1
+    blocks = summary_blocks(ordered, options.configs, text, local)
     output_folder(out / "figures")
     for block in blocks:
         if isinstance(block, Image):

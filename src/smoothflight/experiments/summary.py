@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -155,6 +156,20 @@ def distribution_figure(groups: dict[str, list[McResult]], cumulative: bool) -> 
     return figure
 
 
+def _distribution_png(groups: dict[str, list[McResult]], cumulative: bool) -> bytes:
+    return png_bytes(distribution_figure(groups, cumulative))
+
+
+def distribution_pngs(groups: dict[str, list[McResult]], workers: int = 1) -> list[bytes]:
+    """The CDF and the histogram figures as PNG, on two local processes when ``workers`` > 1: the
+    figures are independent, and drawing them one after the other was a fifth of a 40-run study."""
+    kinds = (True, False)
+    if workers > 1:
+        with ProcessPoolExecutor(max_workers=len(kinds)) as pool:
+            return list(pool.map(_distribution_png, [groups] * len(kinds), kinds))
+    return [_distribution_png(groups, kind) for kind in kinds]
+
+
 @dataclass(frozen=True)
 class StudyText:
     """What the summary says about the study besides its runs."""
@@ -167,8 +182,11 @@ class StudyText:
     worst: int
 
 
-def summary_blocks(results: Sequence[McResult], configs: Sequence[str], text: StudyText) -> list[Block]:
-    """The summary's blocks: settings, completion, percentiles, plots, the worst runs."""
+def summary_blocks(
+    results: Sequence[McResult], configs: Sequence[str], text: StudyText, workers: int = 1
+) -> list[Block]:
+    """The summary's blocks: settings, completion, percentiles, plots (``distribution_pngs`` on
+    ``workers``), the worst runs."""
     groups = _by_config(results, configs)
     blocks: list[Block] = [Heading(1, text.title), Paragraph("; ".join(text.settings) + ".")]
     rows = []
@@ -202,11 +220,10 @@ def summary_blocks(results: Sequence[McResult], configs: Sequence[str], text: St
             table.append((label, unit, *(_shown(v, scale) for v in values), str(missing)))
         blocks += [Heading(3, f"configuration {config}"),
                    Table(("figure", "unit", "p50", "p90", "p99", "max", "n/a"), tuple(table))]
+    cdf, histogram = distribution_pngs(groups, workers)
     blocks += [
-        Image("cdf.png", png_bytes(distribution_figure(groups, True)),
-              "Cumulative distributions of six figures over the runs"),
-        Image("histogram.png", png_bytes(distribution_figure(groups, False)),
-              "Histograms of the same figures"),
+        Image("cdf.png", cdf, "Cumulative distributions of six figures over the runs"),
+        Image("histogram.png", histogram, "Histograms of the same figures"),
         Heading(2, "Worst runs"),
         Paragraph("Runs that did not complete first, then the largest deviation from the reference. "
                   "Each command flies the run again with the same seed and drawn parameters."),
