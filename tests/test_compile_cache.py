@@ -67,6 +67,16 @@ def test_numba_is_about_to_compile_when_the_caches_are_stale_or_missing(tmp_path
     assert cache_files(package) == []
 
 
+def test_the_stamp_is_written_where_no_bytecode_folder_exists_yet(tmp_path, monkeypatch):
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    package, stamp = _package(tmp_path), tmp_path / "pkg" / "__pycache__" / "stamp"
+    assert prepare(package, stamp)  # a fresh checkout: no cache, no __pycache__ of the package
+    assert stamp.read_text() == source_digest(package)
+    _cached(package)  # what numba then builds
+    assert not prepare(package, stamp)  # the next run keeps it
+    assert len(cache_files(package)) == 2
+
+
 def _copy_of_the_package(tmp_path):
     """The package's sources in a folder of their own, with a stale numba cache file."""
     source = Path(smoothflight.__file__).resolve().parent

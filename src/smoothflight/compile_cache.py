@@ -32,9 +32,9 @@ STAMP = PACKAGE_DIR / "__pycache__" / "numba-sources.sha256"
 COMPILING = (
     "smoothflight: numba is compiling the numerical code (no up-to-date cache): about {} s of CPU time, once"
 )
-COMPILE_S = 30
-"""The CPU time a cold compile took on the development machine, rounded up: 31 s for ``fly
---estimator ekf`` against 5 s with the cache (docs/sim.md); a busy machine takes longer."""
+COMPILE_S = 25
+"""The CPU time a cold compile took on the development machine, rounded up: 22.6 s for ``fly
+--estimator ekf`` against 5.4 s with the cache (docs/sim.md); a busy machine takes longer."""
 _ensured = False
 
 
@@ -76,6 +76,9 @@ def refresh(package_dir: Path = PACKAGE_DIR, stamp: Path = STAMP) -> bool:
         stale = cache_files(package_dir)
         for path in stale:
             path.unlink(missing_ok=True)
+        # A fresh checkout run without bytecode files (PYTHONDONTWRITEBYTECODE) has no __pycache__
+        # yet: without the stamp, the next run would delete the caches this one builds.
+        stamp.parent.mkdir(parents=True, exist_ok=True)
         atomic_write_text(stamp, digest)
     except (OSError, OutputError):
         return False
