@@ -12,7 +12,12 @@ from scipy import stats
 
 from smoothflight.experiments.outcomes import FIGURES, McResult
 from smoothflight.experiments.runs_csv import read_runs, runs_csv_text
-from smoothflight.experiments.summary import completion_interval, figure_percentiles, worst_runs
+from smoothflight.experiments.summary import (
+    completion_interval,
+    distribution_pngs,
+    figure_percentiles,
+    worst_runs,
+)
 
 
 @pytest.mark.parametrize("n", [1, 10, 1000])
@@ -87,3 +92,15 @@ def read_runs_text(text: str) -> list[McResult]:
         path = Path(folder) / "runs.csv"
         path.write_text(text, encoding="utf-8")
         return read_runs(path, ["mass"])
+
+
+def test_figures_drawn_on_two_processes_are_the_ones_drawn_here():
+    rng = np.random.default_rng(7)
+    groups = {
+        config: [McResult(k, config, k, (), True, "completed", "end",
+                          {name: float(rng.lognormal()) for name in FIGURES}) for k in range(30)]
+        for config in ("sr", "nr")
+    }
+    here = distribution_pngs(groups, workers=1)
+    assert distribution_pngs(groups, workers=2) == here
+    assert [png[:8] for png in here] == [b"\x89PNG\r\n\x1a\n"] * 2
