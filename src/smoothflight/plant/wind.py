@@ -216,11 +216,6 @@ def _dryden(model: DrydenWind, n: int, dt: float, rng: np.random.Generator) -> n
     return out
 
 
-# A compiled loop rather than scipy.signal.lfilter on the transfer functions: the second-order
-# filters are driven by two noise channels (C is a 2×2 Cholesky factor), which lfilter would need
-# as two filters summed, with the stationary start converted to its own state form; the loop keeps
-# the state-space recursion as it is discretised, with the same products in the same order.
-# No fastmath: no contraction into fused multiply-adds, so the loop rounds as plain Python floats.
 _KEPT_2D, _KEPT_1D = (types.Array(types.float64, n, "C", readonly=True) for n in (2, 1))
 _FILTER = types.float64[::1](_KEPT_2D, _KEPT_2D, _KEPT_1D, types.float64[::1], types.float64[:, ::1])
 """Φ, C and H as ``_discrete_filters`` keeps them (read-only), the start state and the noise rows:
@@ -228,6 +223,11 @@ compiled (or loaded from the cache) when the module loads, so a process that for
 hands them the compiled filter."""
 
 
+# A compiled loop rather than scipy.signal.lfilter on the transfer functions: the second-order
+# filters are driven by two noise channels (C is a 2×2 Cholesky factor), which lfilter would need
+# as two filters summed, with the stationary start converted to its own state form; the loop keeps
+# the state-space recursion as it is discretised, with the same products in the same order.
+# No fastmath: no contraction into fused multiply-adds, so the loop rounds as plain Python floats.
 @njit(_FILTER, cache=True)
 def _forming_filter(
     phi: np.ndarray, chol: np.ndarray, h: np.ndarray, state0: np.ndarray, noise: np.ndarray
