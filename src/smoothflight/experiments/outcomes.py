@@ -29,7 +29,7 @@ from smoothflight.errors import SmoothflightError
 from smoothflight.mission import Mission
 from smoothflight.plant.params import XCellParams
 from smoothflight.sim.describe import outcome
-from smoothflight.sim.log import INDEX, FlightLog
+from smoothflight.sim.log import FlightLog
 from smoothflight.sim.loop import Flight, SimSettings, Simulation, fly
 from smoothflight.sim.metrics import (
     EFFORT_KEYS,
@@ -79,20 +79,20 @@ def _squared_distance(
 def log_figures(log: FlightLog, mission: Mission) -> dict[str, float]:
     """Every figure of ``FIGURES`` but ``flight_time_s`` from a flight's log (module docstring)."""
     metrics = flight_metrics(log)
-    rows = log.data[flight_samples(log)]
+    mask = flight_samples(log)
     offset = float(log.meta[REFERENCE_OFFSET_KEY])
-    x, y, z = rows[:, INDEX["x"]], rows[:, INDEX["y"]], rows[:, INDEX["z"]] + offset
+    x, y, z = log["x"][mask], log["y"][mask], log["z"][mask] + offset
     figures = {f"E_{key}": metrics.E[key] for key in ERROR_KEYS}
     figures["position_error_m"] = metrics.position_error_m
     # Squared distances, one square root at the extreme: √ is monotonic and correctly rounded, so
     # the figure is the one the largest (smallest) distance gives, without a root per sample.
     figures["max_deviation_m"] = math.sqrt(_max(_squared_distance(
-        x, y, z, rows[:, INDEX["x_fsm"]], rows[:, INDEX["y_fsm"]], rows[:, INDEX["z_fsm"]]
+        x, y, z, log["x_fsm"][mask], log["y_fsm"][mask], log["z_fsm"][mask]
     )))
-    figures["max_roll_rad"] = _max(np.abs(rows[:, INDEX["phi"]]))
-    figures["max_pitch_rad"] = _max(np.abs(rows[:, INDEX["theta"]]))
+    figures["max_roll_rad"] = _max(np.abs(log["phi"][mask]))
+    figures["max_pitch_rad"] = _max(np.abs(log["theta"][mask]))
     waypoints = [w.position for w in mission.waypoints]
-    if len(rows):
+    if len(x):
         gaps = np.array([math.sqrt(float(_squared_distance(x, y, z, *w).min())) for w in waypoints])
         figures["wp_gap_max_m"] = float(gaps.max())
         figures["wp_misses"] = float(np.count_nonzero(gaps > WP_MISS_M))
