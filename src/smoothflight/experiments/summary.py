@@ -16,10 +16,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import FuncFormatter, NullLocator
 from scipy.stats import binomtest
 
 from smoothflight.experiments.document import Block, Heading, Image, Paragraph, Table
@@ -104,9 +106,16 @@ def _by_config(results: Sequence[McResult], configs: Sequence[str]) -> dict[str,
     return {config: [r for r in results if r.config == config] for config in configs}
 
 
+def _count_label(value: float, _position: float | None) -> str:
+    return f"{value:g}"
+
+
 def distribution_figure(groups: dict[str, list[McResult]], cumulative: bool) -> Figure:
     """CDFs (``cumulative``) or histograms of ``PLOTTED``, one panel each, a line per configuration."""
-    figure = Figure(figsize=(11, 6.5), dpi=DPI, layout="constrained")
+    figure = Figure(figsize=(11, 6.5), dpi=DPI)
+    # Fixed margins: a layout engine would measure every tick label first, a second rendering of
+    # the figure that costs more than the first.
+    figure.subplots_adjust(left=0.06, right=0.99, bottom=0.075, top=0.93, wspace=0.24, hspace=0.28)
     panels = figure.subplots(2, 3).ravel()
     for axes, name in zip(panels, PLOTTED, strict=True):
         label, unit, scale = DISPLAY[name]
@@ -133,6 +142,11 @@ def distribution_figure(groups: dict[str, list[McResult]], cumulative: bool) -> 
         axes.set_ylabel("fraction of runs ≤ x" if cumulative else "runs (log scale)", fontsize=8)
         if not cumulative:
             axes.set_yscale("log")  # the tails, a few runs in a thousand, stay visible beside the bulk
+            # Counts as plain numbers at the decades (1, 10, 100), no minor ticks: the default
+            # 10ⁿ labels are mathtext, whose parser a fresh process builds first, and the minor
+            # ticks are a third of the figure's rendering time.
+            axes.yaxis.set_major_formatter(FuncFormatter(_count_label))
+            axes.yaxis.set_minor_locator(NullLocator())
         axes.grid(True, linewidth=0.3)
         axes.tick_params(labelsize=7)
         if axes.has_data():
@@ -140,6 +154,20 @@ def distribution_figure(groups: dict[str, list[McResult]], cumulative: bool) -> 
     figure.suptitle("cumulative distribution over the runs" if cumulative else "histogram over the runs",
                     fontsize=10)
     return figure
+
+
+def _distribution_png(groups: dict[str, list[McResult]], cumulative: bool) -> bytes:
+    return png_bytes(distribution_figure(groups, cumulative))
+
+
+def distribution_pngs(groups: dict[str, list[McResult]], workers: int = 1) -> list[bytes]:
+    """The CDF and the histogram figures as PNG, on two local processes when ``workers`` > 1: the
+    figures are independent, and drawing them one after the other was a fifth of a 40-run study."""
+    kinds = (True, False)
+    if workers > 1:
+        with ProcessPoolExecutor(max_workers=len(kinds)) as pool:
+            return list(pool.map(_distribution_png, [groups] * len(kinds), kinds))
+    return [_distribution_png(groups, kind) for kind in kinds]
 
 
 @dataclass(frozen=True)
@@ -154,8 +182,11 @@ class StudyText:
     worst: int
 
 
-def summary_blocks(results: Sequence[McResult], configs: Sequence[str], text: StudyText) -> list[Block]:
-    """The summary's blocks: settings, completion, percentiles, plots, the worst runs."""
+def summary_blocks(
+    results: Sequence[McResult], configs: Sequence[str], text: StudyText, workers: int = 1
+) -> list[Block]:
+    """The summary's blocks: settings, completion, percentiles, plots (``distribution_pngs`` on
+    ``workers``), the worst runs."""
     groups = _by_config(results, configs)
     blocks: list[Block] = [Heading(1, text.title), Paragraph("; ".join(text.settings) + ".")]
     rows = []
@@ -189,11 +220,10 @@ def summary_blocks(results: Sequence[McResult], configs: Sequence[str], text: St
             table.append((label, unit, *(_shown(v, scale) for v in values), str(missing)))
         blocks += [Heading(3, f"configuration {config}"),
                    Table(("figure", "unit", "p50", "p90", "p99", "max", "n/a"), tuple(table))]
+    cdf, histogram = distribution_pngs(groups, workers)
     blocks += [
-        Image("cdf.png", png_bytes(distribution_figure(groups, True)),
-              "Cumulative distributions of six figures over the runs"),
-        Image("histogram.png", png_bytes(distribution_figure(groups, False)),
-              "Histograms of the same figures"),
+        Image("cdf.png", cdf, "Cumulative distributions of six figures over the runs"),
+        Image("histogram.png", histogram, "Histograms of the same figures"),
         Heading(2, "Worst runs"),
         Paragraph("Runs that did not complete first, then the largest deviation from the reference. "
                   "Each command flies the run again with the same seed and drawn parameters."),
