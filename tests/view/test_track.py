@@ -3,9 +3,12 @@ sample in force at a slider step, the body axes, and a long flight's page size."
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
+import plotly.graph_objects as go
+import plotly.io
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -13,7 +16,7 @@ from smoothflight.sim.log import INDEX, FlightLog
 from smoothflight.view.drawing import MAX_DRAWN, drawn_rows, step_rows
 from smoothflight.view.figure import view_figure
 from smoothflight.view.page import page_html
-from smoothflight.view.track import Band, band_segments, track_from_log
+from smoothflight.view.track import Band, Marks, band_segments, track_from_log
 from tests.view.logs import OFFSET_M, made_log
 
 
@@ -73,11 +76,28 @@ def test_the_triad_points_the_body_nose_along_the_heading():
         data[:, INDEX[name]] = 0.0
     data[:, INDEX["psi"]] = math.pi / 2  # heading east: the nose (body x) points east, body y south
     view = view_figure([track_from_log(FlightLog(data, log.meta), "east")])
-    nose, right, down = view.scene.frames[5].data[1:4]
-    start = (nose.x[0], nose.y[0], nose.z[0])
-    assert nose.x[1] > start[0] and abs(nose.y[1] - start[1]) < 1e-3 and abs(nose.z[1] - start[2]) < 1e-3
-    assert right.y[1] < right.y[0] and abs(right.x[1] - right.x[0]) < 1e-3  # body y: south
-    assert down.z[1] < down.z[0]  # body z: down
+    nose, right, down = view.scene["frames"][5]["data"][1:4]
+    start = (nose["x"][0], nose["y"][0], nose["z"][0])
+    assert nose["x"][1] > start[0] and abs(nose["y"][1] - start[1]) < 1e-3
+    assert abs(nose["z"][1] - start[2]) < 1e-3
+    assert right["y"][1] < right["y"][0] and abs(right["x"][1] - right["x"][0]) < 1e-3  # body y: south
+    assert down["z"][1] < down["z"][0]  # body z: down
+
+
+def _as_json(figure) -> dict:
+    return json.loads(plotly.io.to_json(figure, validate=False))
+
+
+def test_the_scene_spec_is_what_plotly_makes_of_it():
+    # Plotly checks every property of the spec, frames included, and changes none of them.
+    log = made_log(400)
+    track = track_from_log(log, "made")
+    points = np.array([[0.0, 0.0, -10.0], [5.0, 2.0, -12.0]])
+    marks = Marks(points, np.array([0.0, 3.0]), np.array([False, True]))
+    view = view_figure([track, track_from_log(made_log(300, seed=1), "other")], [("made", marks)])
+    checked = go.Figure(view.scene)
+    assert len(checked.frames) == len(view.step_times_s)
+    assert _as_json(checked) == _as_json(view.scene)
 
 
 def test_the_markers_of_each_step_are_the_log_positions_in_force():

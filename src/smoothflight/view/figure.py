@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import plotly.graph_objects as go
@@ -26,7 +27,8 @@ class ViewFigure:
     script needs: the vehicle markers' trace indices, the slider steps' times (s) and the
     markers' NED positions (m) at each step, per track."""
 
-    scene: go.Figure
+    scene: dict[str, Any]
+    """The 3-D figure as plotly.js's figure spec (data, layout, frames)."""
     timeline: go.Figure
     marker_traces: tuple[int, ...]
     step_times_s: tuple[float, ...]

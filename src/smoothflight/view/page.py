@@ -16,6 +16,8 @@ import json
 from collections.abc import Sequence
 from pathlib import Path
 
+import plotly.io
+
 from smoothflight.atomic import atomic_write_text
 from smoothflight.view.drawing import TRACK_COLOURS
 from smoothflight.view.figure import view_figure
@@ -85,9 +87,9 @@ def page_html(
     view = view_figure(tracks, marks)
     config = {"responsive": True, "displaylogo": False}
     # The figures were validated as they were built; a second pass costs seconds a page.
-    scene = view.scene.to_html(
-        full_html=False, include_plotlyjs=plotlyjs, div_id=SCENE_ID, auto_play=False, config=config,
-        validate=False,
+    scene = plotly.io.to_html(
+        view.scene, full_html=False, include_plotlyjs=plotlyjs, div_id=SCENE_ID, auto_play=False,
+        config=config, validate=False,
     )
     timeline = view.timeline.to_html(
         full_html=False, include_plotlyjs=False, div_id=TIMELINE_ID, config=config, validate=False

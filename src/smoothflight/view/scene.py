@@ -1,11 +1,16 @@
 """The viewer's 3-D figure, east, north, up (x_ned's y, x, −z): right-handed, altitude up. Each
 track's flown path and reference, the waypoints numbered and the hover waypoints marked, the
 ground plane, and per track a vehicle marker with its body-axes triad, moved by a slider and a
-play button (plotly frames, one per step)."""
+play button (plotly frames, one per step).
+
+The figure is returned as plotly.js's figure spec (a JSON-ready dict): the traces and the layout
+are built and checked by plotly's figure objects, the frames (a few thousand small traces) are
+written as plain dicts in the same form, which plotly would otherwise check one property at a time."""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import plotly.graph_objects as go
@@ -44,31 +49,34 @@ def enu(ned: np.ndarray) -> np.ndarray:
 
 
 def _body_axes(attitude_rad: np.ndarray) -> np.ndarray:
-    """(3, 3) columns: the body x, y, z axes in NED for φ, θ, ψ (Z-Y-X Euler angles, Fig. 1)."""
-    phi, theta, psi = attitude_rad
-    return Rotation.from_euler("ZYX", [psi, theta, phi]).as_matrix()
+    """(n, 3, 3) columns: the body x, y, z axes in NED for each row φ, θ, ψ of ``attitude_rad``
+    (n, 3) (Z-Y-X Euler angles, Fig. 1)."""
+    return Rotation.from_euler("ZYX", attitude_rad[:, ::-1]).as_matrix()
 
 
-def _triad(position_ned: np.ndarray, attitude_rad: np.ndarray, length_m: float) -> list[dict]:
-    """The three axis segments of the triad at one sample, as 3-D trace data (east, north, up)."""
+def _triads(position_ned: np.ndarray, attitude_rad: np.ndarray, length_m: float) -> list[list[dict]]:
+    """The three axis segments of the triad at each sample (rows of the (n, 3) arguments), as 3-D
+    trace data (east, north, up)."""
     axes = _body_axes(attitude_rad)
-    segments = []
-    for k in range(3):
-        ends = enu(np.vstack([position_ned, position_ned + length_m * axes[:, k]]))
-        segments.append(
+    starts = enu(position_ned).tolist()
+    tips = [enu(position_ned + length_m * axes[:, :, k]).tolist() for k in range(3)]
+    return [
+        [
             {
+                "x": [round(start[0], DISPLAY_DECIMALS), round(tip[j][0], DISPLAY_DECIMALS)],
+                "y": [round(start[1], DISPLAY_DECIMALS), round(tip[j][1], DISPLAY_DECIMALS)],
+                "z": [round(start[2], DISPLAY_DECIMALS), round(tip[j][2], DISPLAY_DECIMALS)],
                 "type": "scatter3d",
-                "x": [round(float(v), DISPLAY_DECIMALS) for v in ends[:, 0]],
-                "y": [round(float(v), DISPLAY_DECIMALS) for v in ends[:, 1]],
-                "z": [round(float(v), DISPLAY_DECIMALS) for v in ends[:, 2]],
             }
-        )
-    return segments
+            for tip in tips
+        ]
+        for j, start in enumerate(starts)
+    ]
 
 
 def _marker(position_ned: np.ndarray) -> dict:
     e, n, u = (round(float(v), DISPLAY_DECIMALS) for v in enu(position_ned))
-    return {"type": "scatter3d", "x": [e], "y": [n], "z": [u]}
+    return {"x": [e], "y": [n], "z": [u], "type": "scatter3d"}
 
 
 def _extent(tracks: Sequence[Track], marks: Sequence[Marks]) -> tuple[np.ndarray, np.ndarray]:
@@ -144,9 +152,9 @@ def _waypoint_traces(marks: Marks, mission: str) -> list[go.Scatter3d]:
 
 def scene_figure(
     tracks: Sequence[Track], marks: Sequence[tuple[str, Marks]], step_times: np.ndarray
-) -> tuple[go.Figure, list[int], tuple[tuple[tuple[float, float, float], ...], ...]]:
-    """The 3-D figure with its slider steps at ``step_times``; also the vehicle markers' trace
-    indices and each marker's NED position (m, to the mm) at each step, per track."""
+) -> tuple[dict[str, Any], list[int], tuple[tuple[tuple[float, float, float], ...], ...]]:
+    """The 3-D figure's spec with its slider steps at ``step_times``; also the vehicle markers'
+    trace indices and each marker's NED position (m, to the mm) at each step, per track."""
     scene = go.Figure()
     low, high = _extent(tracks, [m for _, m in marks])
     triad_m = max(TRIAD_MIN_M, TRIAD_SHARE * float(np.max(high - low)))
@@ -205,9 +213,9 @@ def scene_figure(
                 f"<extra>{track.label}</extra>",
             ),
         )
-        for axis, segment in enumerate(
-            _triad(track.position_ned_m[first], track.attitude_rad[first], triad_m)
-        ):
+        at_first = slice(first, first + 1)
+        triad = _triads(track.position_ned_m[at_first], track.attitude_rad[at_first], triad_m)[0]
+        for axis, segment in enumerate(triad):
             triad_traces.append(len(scene.data))
             scene.add_trace(
                 go.Scatter3d(
@@ -220,10 +228,10 @@ def scene_figure(
                     hoverinfo="skip",
                 ),
             )
-    frames, markers = _frames(tracks, step_times, marker_traces, triad_traces, triad_m)
-    scene.frames = frames
     _scene_layout(scene, step_times, low, high)
-    return scene, marker_traces, markers
+    spec = scene.to_dict()
+    spec["frames"], markers = _frames(tracks, step_times, marker_traces, triad_traces, triad_m)
+    return spec, marker_traces, markers
 
 
 def _aspect(low: np.ndarray, high: np.ndarray) -> dict[str, float]:
@@ -244,9 +252,13 @@ def _frames(
     marker_traces: list[int],
     triad_traces: list[int],
     triad_m: float,
-) -> tuple[list[go.Frame], tuple[tuple[tuple[float, float, float], ...], ...]]:
-    """One frame per slider step: each track's marker and triad at its sample in force."""
+) -> tuple[list[dict[str, Any]], tuple[tuple[tuple[float, float, float], ...], ...]]:
+    """One frame spec per slider step: each track's marker and triad at its sample in force."""
     indices = [step_rows(track.t_s, step_times) for track in tracks]
+    triads = [
+        _triads(track.position_ned_m[rows], track.attitude_rad[rows], triad_m)
+        for track, rows in zip(tracks, indices, strict=True)
+    ]
     frames, markers = [], []
     for j in range(len(step_times)):
         data: list[dict] = []
@@ -256,11 +268,11 @@ def _frames(
             row = indices[k][j]
             data.append(_marker(track.position_ned_m[row]))
             traces.append(marker_traces[k])
-            data.extend(_triad(track.position_ned_m[row], track.attitude_rad[row], triad_m))
+            data.extend(triads[k][j])
             traces.extend(triad_traces[3 * k : 3 * k + 3])
             at_step.append(tuple(round(float(v), DISPLAY_DECIMALS) for v in track.position_ned_m[row]))
         markers.append(tuple(at_step))
-        frames.append(go.Frame(name=str(j), data=data, traces=traces))
+        frames.append({"data": data, "name": str(j), "traces": traces})
     return frames, tuple(zip(*markers, strict=True))
 
 

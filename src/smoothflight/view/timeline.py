@@ -110,26 +110,32 @@ def _state_colours(tracks: Sequence[Track]) -> dict[str, str]:
     return fixed | {s: OTHER_STATE_COLOURS[k % len(OTHER_STATE_COLOURS)] for k, s in enumerate(others)}
 
 
+Placed = tuple[go.Scatter | go.Bar, str]
+"""A trace and the time plot it goes in."""
+
+
 def timeline_figure(tracks: Sequence[Track], t_cursor: float) -> go.Figure:
     """The time plots of ``tracks`` sharing one time axis, the cursor at ``t_cursor``."""
     timeline = make_subplots(rows=len(TIME_PLOTS), cols=1, shared_xaxes=True, vertical_spacing=0.018)
     row_of = {name: k + 1 for k, name in enumerate(TIME_PLOTS)}
     t_end = max(float(track.t_s[-1]) for track in tracks)
     t_start = min(float(track.t_s[0]) for track in tracks)
+    placed: list[Placed] = []
     for k, track in enumerate(tracks):
-        _add_time_traces(timeline, track, k, len(tracks), drawn_rows(len(track.t_s)), row_of)
-    _add_limits(timeline, t_start, t_end, row_of["inputs"])
-    _add_bands(timeline, tracks, row_of["state"])
+        placed += _time_traces(track, k, len(tracks), drawn_rows(len(track.t_s)))
+    placed.append(_limits(t_start, t_end))
+    placed += _bands(tracks)
+    # One call for every trace: adding them one at a time re-checks the figure's data each time.
+    timeline.add_traces([trace for trace, _ in placed], rows=[row_of[plot] for _, plot in placed], cols=1)
     _timeline_layout(timeline, row_of, t_cursor, t_start, t_end)
     return timeline
 
 
-def _add_time_traces(
-    figure: go.Figure, track: Track, k: int, n: int, rows: np.ndarray, row_of: dict[str, int]
-) -> None:
+def _time_traces(track: Track, k: int, n: int, rows: np.ndarray) -> list[Placed]:
     group = f"track{k}" if n > 1 else None
     colour = TRACK_COLOURS[k % len(TRACK_COLOURS)]
     legend_first = n == 1
+    placed: list[Placed] = []
 
     def add(
         plot: str,
@@ -142,11 +148,8 @@ def _add_time_traces(
         width: float = 1.3,
     ) -> None:
         c, d = _style(k, n, component)
-        figure.add_trace(
-            _time_trace(track, rows, values, name, unit, c, dash or d, group or name, legend, width),
-            row=row_of[plot],
-            col=1,
-        )
+        trace = _time_trace(track, rows, values, name, unit, c, dash or d, group or name, legend, width)
+        placed.append((trace, plot))
 
     if track.error_m is not None:
         add("error", track.error_m, "|x − x_fsm|", "m", 0)
@@ -177,58 +180,52 @@ def _add_time_traces(
         add("rotor", track.rotor_rad_s, "Ω", "rad/s", 0)
     if n > 1:
         # One legend entry per track, on a trace every track has.
-        figure.add_trace(
-            go.Scatter(
-                x=[None],
-                y=[None],
-                mode="lines",
-                name=track.label,
-                legendgroup=f"track{k}",
-                line={"color": colour},
-                showlegend=True,
-                hoverinfo="skip",
-            ),
-            row=row_of["altitude"],
-            col=1,
-        )
-
-
-def _add_limits(figure: go.Figure, t0: float, t1: float, row: int) -> None:
-    figure.add_trace(
-        go.Scatter(
-            x=[t0, t1, None, t0, t1],
-            y=[1.0, 1.0, None, -1.0, -1.0],
+        legend_entry = go.Scatter(
+            x=[None],
+            y=[None],
             mode="lines",
-            name="δ limits ±1",
-            line={"color": "black", "dash": "dash", "width": 1},
-            hovertemplate="limit %{y:.0f}<extra></extra>",
-        ),
-        row=row,
-        col=1,
+            name=track.label,
+            legendgroup=f"track{k}",
+            line={"color": colour},
+            showlegend=True,
+            hoverinfo="skip",
+        )
+        placed.append((legend_entry, "altitude"))
+    return placed
+
+
+def _limits(t0: float, t1: float) -> Placed:
+    limits = go.Scatter(
+        x=[t0, t1, None, t0, t1],
+        y=[1.0, 1.0, None, -1.0, -1.0],
+        mode="lines",
+        name="δ limits ±1",
+        line={"color": "black", "dash": "dash", "width": 1},
+        hovertemplate="limit %{y:.0f}<extra></extra>",
     )
+    return limits, "inputs"
 
 
-def _add_bands(figure: go.Figure, tracks: Sequence[Track], row: int) -> None:
+def _bands(tracks: Sequence[Track]) -> list[Placed]:
     colours = _state_colours(tracks)
+    placed: list[Placed] = []
     for state, colour in colours.items():
         spans = [(t.label, b) for t in tracks for b in t.bands if b.state == state]
-        figure.add_trace(
-            go.Bar(
-                orientation="h",
-                base=[b.t0_s for _, b in spans],
-                x=[b.t1_s - b.t0_s for _, b in spans],
-                y=[label for label, _ in spans],
-                name=state,
-                legendgroup="states",
-                marker={"color": colour},
-                customdata=[[b.t0_s, b.t1_s] for _, b in spans],
-                width=0.8,
-                hovertemplate=f"{state}<br>%{{customdata[0]:.2f}} – %{{customdata[1]:.2f}} s"
-                "<extra>%{y}</extra>",
-            ),
-            row=row,
-            col=1,
+        band = go.Bar(
+            orientation="h",
+            base=[b.t0_s for _, b in spans],
+            x=[b.t1_s - b.t0_s for _, b in spans],
+            y=[label for label, _ in spans],
+            name=state,
+            legendgroup="states",
+            marker={"color": colour},
+            customdata=[[b.t0_s, b.t1_s] for _, b in spans],
+            width=0.8,
+            hovertemplate=f"{state}<br>%{{customdata[0]:.2f}} – %{{customdata[1]:.2f}} s"
+            "<extra>%{y}</extra>",
         )
+        placed.append((band, "state"))
+    return placed
 
 
 def _axis(name: str, row: int) -> str:
@@ -254,6 +251,14 @@ def cursors(t: float, plots: int) -> list[dict]:
 
 
 def _timeline_layout(figure: go.Figure, row_of: dict[str, int], t: float, t0: float, t1: float) -> None:
+    axes: dict[str, dict] = {}
+    for name, row in row_of.items():
+        title = {"text": TIME_TITLES[name], "font": {"size": 10}}
+        axes[f"yaxis{row if row > 1 else ''}"] = {"title": title, "tickfont": {"size": 9}}
+        axes[f"xaxis{row if row > 1 else ''}"] = {"range": [t0, t1], "tickfont": {"size": 9}}
+    axes[f"yaxis{row_of['inputs']}"]["range"] = [-1.15, 1.15]
+    axes[f"yaxis{row_of['state']}"]["autorange"] = "reversed"
+    # One update for every axis: each update_xaxes call walks the whole layout.
     figure.update_layout(
         height=FIGURE_HEIGHT_PX,
         margin={"l": 60, "r": 10, "t": 4, "b": 36},
@@ -261,12 +266,6 @@ def _timeline_layout(figure: go.Figure, row_of: dict[str, int], t: float, t0: fl
         legend={"font": {"size": 10}, "tracegroupgap": 4, "y": 0.95},
         shapes=cursors(t, len(row_of)),
         barmode="overlay",
+        **axes,
     )
-    for name, row in row_of.items():
-        figure.update_yaxes(
-            title={"text": TIME_TITLES[name], "font": {"size": 10}}, row=row, col=1, tickfont={"size": 9}
-        )
-        figure.update_xaxes(range=[t0, t1], row=row, col=1, tickfont={"size": 9})
     figure.update_xaxes(title={"text": "t (s)", "font": {"size": 10}}, row=row_of[TIME_PLOTS[-1]], col=1)
-    figure.update_yaxes(row=row_of["inputs"], col=1, range=[-1.15, 1.15])
-    figure.update_yaxes(row=row_of["state"], col=1, autorange="reversed")
