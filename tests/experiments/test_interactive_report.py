@@ -57,3 +57,32 @@ def test_a_record_keeps_its_view_track_through_the_cache_file(tmp_path):
     assert back.view.header == record.view.header and back.view.bands == record.view.bands
     for name in ("t_s", "position_ned_m", "inputs", "error_m"):
         assert (getattr(back.view, name) == getattr(record.view, name)).all()
+
+
+def test_the_bar_grids_are_what_plotly_makes_of_their_specs():
+    # Plotly checks every property of the traces written as specs and changes none of them.
+    import json
+
+    import plotly.graph_objects as go
+    import plotly.io
+
+    from smoothflight.experiments.figures import baseline_band
+    from smoothflight.experiments.flight import RunSpec
+    from smoothflight.experiments.interactive import effort_plot, error_plot
+    from smoothflight.experiments.quantities import QUANTITIES
+    from smoothflight.experiments.scenarios import load_suite, run_keys
+    from smoothflight.experiments.table import table_from_records
+
+    suite = Suite("mini", ("line-1", "line-3", "square-10"), CONFIG_NAMES, 3)
+    scenarios = load_suite(suite, EXAMPLES)
+    keys = run_keys(suite, 3)
+    records = {k: viewed_run(RunSpec(scenarios[k.scenario], k.config, k.seed)) for k in keys}
+    table = table_from_records(keys, records)
+    band = baseline_band(table, QUANTITIES)
+    for plot in (error_plot(table, "line", band), effort_plot(table, "square", band)):
+        checked = go.Figure(plot)
+        assert len(checked.data) == len(plot["data"])
+        assert len(checked.layout.shapes) == len(plot["layout"]["shapes"]) > 0
+        assert json.loads(plotly.io.to_json(checked, validate=False)) == json.loads(
+            plotly.io.to_json(plot, validate=False)
+        )

@@ -11,9 +11,12 @@ hover naming the scenario, the configuration, the seed and the value.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import plotly.graph_objects as go
+import plotly.io
 from plotly.subplots import make_subplots
 
 from smoothflight.experiments.figures import (
@@ -33,13 +36,28 @@ from smoothflight.mission import V_EPSILON, Mission
 __all__ = ["effort_plot", "error_plot", "path_plot", "plot_div", "schedule_plot"]
 
 BAND_COLOUR = "rgba(180,180,180,0.35)"
-SEED_DOT = {"size": 4, "color": "black", "opacity": 0.6}
+SEED_DOT = {"color": "black", "opacity": 0.6, "size": 4}
+
+
+@dataclass
+class _Panels:
+    """What the panels of a grid add to its figure, gathered so that the layout is updated once
+    (each add_hrect or update_xaxes walks the whole figure) and the traces written as plotly.js's
+    trace specs, in the form and order plotly's own checked traces take (properties sorted, then
+    the type and the axes): hundreds of small traces, which plotly would check one at a time."""
+
+    traces: list[dict[str, Any]] = field(default_factory=list)
+    shapes: list[dict[str, Any]] = field(default_factory=list)
+    axes: dict[str, dict[str, Any]] = field(default_factory=dict)
+
+    def add(self, kind: str, axis: str, properties: dict[str, Any]) -> None:
+        ordered = {key: properties[key] for key in sorted(properties)}
+        self.traces.append(ordered | {"type": kind, "xaxis": f"x{axis}", "yaxis": f"y{axis}"})
 
 
 def _bars(
-    figure: go.Figure,
-    row: int,
-    col: int,
+    panels: _Panels,
+    axis: str,
     table: MetricTable,
     scenarios: Sequence[str],
     quantity: str,
@@ -57,26 +75,28 @@ def _bars(
         means = [table.mean(s, config, quantity) * scale for s in present]
         spreads = [table.spread(s, config, quantity) * scale for s in present]
         colour = CONFIG_COLOURS.get(config, "#7f7f7f")
-        figure.add_trace(
-            go.Bar(
-                x=x,
-                y=means,
-                name=config,
-                legendgroup=config,
-                showlegend=legend,
-                offsetgroup=config,
-                marker={"color": colour},
-                error_y={"type": "data", "array": spreads, "visible": len(table.seeds) > 1, "thickness": 1},
-                customdata=[
+        panels.add(
+            "bar",
+            axis,
+            {
+                "x": x,
+                "y": means,
+                "name": config,
+                "legendgroup": config,
+                "showlegend": legend,
+                "offsetgroup": config,
+                "marker": {"color": colour},
+                "error_y": {
+                    "array": spreads, "thickness": 1, "type": "data", "visible": len(table.seeds) > 1
+                },
+                "customdata": [
                     [s, config, len(table.seeds), sd] for s, sd in zip(present, spreads, strict=True)
                 ],
-                hovertemplate=f"scenario %{{customdata[0]}}<br>configuration %{{customdata[1]}}<br>"
+                "hovertemplate": f"scenario %{{customdata[0]}}<br>configuration %{{customdata[1]}}<br>"
                 f"mean over %{{customdata[2]}} seeds: {SYMBOLS[quantity]} %{{y:.4g}}{shown}"
                 + (" ± %{customdata[3]:.2g}" if len(table.seeds) > 1 else "")
                 + "<extra></extra>",
-            ),
-            row=row,
-            col=col,
+            },
         )
         dots_x, dots_y, dots_data = [], [], []
         for s in present:
@@ -84,35 +104,47 @@ def _bars(
                 dots_x.append(tick_label(s))
                 dots_y.append(float(value) * scale)
                 dots_data.append([s, config, seed])
-        figure.add_trace(
-            go.Scatter(
-                x=dots_x,
-                y=dots_y,
-                mode="markers",
-                marker=SEED_DOT,
-                offsetgroup=config,
-                legendgroup=config,
-                showlegend=False,
-                customdata=dots_data,
-                name=f"{config} seeds",
-                hovertemplate=f"scenario %{{customdata[0]}}<br>configuration %{{customdata[1]}}<br>seed "
+        panels.add(
+            "scatter",
+            axis,
+            {
+                "x": dots_x,
+                "y": dots_y,
+                "mode": "markers",
+                "marker": dict(SEED_DOT),
+                "offsetgroup": config,
+                "legendgroup": config,
+                "showlegend": False,
+                "customdata": dots_data,
+                "name": f"{config} seeds",
+                "hovertemplate": f"scenario %{{customdata[0]}}<br>configuration %{{customdata[1]}}<br>seed "
                 f"%{{customdata[2]}}: {SYMBOLS[quantity]} %{{y:.4g}}{shown}<extra></extra>",
-            ),
-            row=row,
-            col=col,
+            },
         )
     if band is not None:
         low, high = band.low[quantity][0] * scale, band.high[quantity][0] * scale
-        figure.add_hrect(
-            y0=low, y1=high, fillcolor=BAND_COLOUR, line_width=0, layer="below", row=row, col=col
+        # add_hrect's rectangle: the panel's whole width, the band's height on its y axis.
+        panels.shapes.append(
+            {
+                "type": "rect",
+                "x0": 0,
+                "x1": 1,
+                "xref": f"x{axis} domain",
+                "y0": low,
+                "y1": high,
+                "yref": f"y{axis}",
+                "fillcolor": BAND_COLOUR,
+                "line": {"width": 0},
+                "layer": "below",
+            }
         )
-    figure.update_xaxes(categoryorder="array", categoryarray=ticks, row=row, col=col, tickfont={"size": 9})
-    figure.update_yaxes(tickfont={"size": 9}, row=row, col=col)
+    panels.axes[f"xaxis{axis}"] = {"categoryorder": "array", "categoryarray": ticks, "tickfont": {"size": 9}}
+    panels.axes[f"yaxis{axis}"] = {"tickfont": {"size": 9}}
 
 
 def _grid(
     table: MetricTable, group: str, band: Band | None, grid: Sequence[Sequence[str]], title: str
-) -> go.Figure:
+) -> dict[str, Any]:
     scenarios = [s for s in GROUPS[group] if s in table.scenarios]
     titles = [SYMBOLS[q] + (f" ({display_unit(q)})" if display_unit(q) else "") for row in grid for q in row]
     figure = make_subplots(
@@ -122,9 +154,16 @@ def _grid(
         vertical_spacing=0.1,
         horizontal_spacing=0.06,
     )
-    for r, quantities in enumerate(grid, start=1):
-        for c, quantity in enumerate(quantities, start=1):
-            _bars(figure, r, c, table, scenarios, quantity, band, legend=(r, c) == (1, 1))
+    panels = _Panels()
+    for r, quantities in enumerate(grid):
+        for c, quantity in enumerate(quantities):
+            number = r * len(grid[0]) + c + 1
+            # plotly's axis ids: x, y for the first panel, then x2, y2, … row by row.
+            axis = str(number) if number > 1 else ""
+            _bars(panels, axis, table, scenarios, quantity, band, legend=number == 1)
+    if panels.shapes:
+        figure.update_layout(shapes=panels.shapes)
+    figure.update_layout(panels.axes)
     figure.update_layout(
         title={"text": title, "font": {"size": 13}},
         barmode="group",
@@ -135,16 +174,18 @@ def _grid(
         scattermode="group",
     )
     figure.update_annotations(font_size=11)
-    return figure
+    spec = figure.to_dict()
+    spec["data"] = panels.traces
+    return spec
 
 
-def error_plot(table: MetricTable, group: str, band: Band | None) -> go.Figure:
+def error_plot(table: MetricTable, group: str, band: Band | None) -> dict[str, Any]:
     """E of every state for one family (Figs. 6, 8, 14, 17)."""
     title = f"{group}: average error E (Eq. 7); bars mean over seeds, whiskers ±1 sd, dots each seed"
     return _grid(table, group, band, (POSITION, ATTITUDE, VELOCITY), title)
 
 
-def effort_plot(table: MetricTable, group: str, band: Band | None) -> go.Figure:
+def effort_plot(table: MetricTable, group: str, band: Band | None) -> dict[str, Any]:
     """σ and max |δ| of every input for one family (Figs. 7, 9, 15, 18)."""
     grid = tuple(tuple(f"{stat}_{name}" for name in INPUTS) for stat in ("std", "max"))
     return _grid(table, group, band, grid, f"{group}: control effort, σ and max |δ| of each input (§7.1)")
@@ -249,11 +290,11 @@ def schedule_plot(traces: Mapping[str, Trace], title: str, scenario: str, seed: 
     return figure
 
 
-def plot_div(figure: go.Figure, div_id: str) -> str:
-    """The figure as a ``<div>`` and its script, for a page that loads plotly.js once."""
+def plot_div(figure: go.Figure | dict[str, Any], div_id: str) -> str:
+    """The figure (or its spec) as a ``<div>`` and its script, for a page that loads plotly.js once."""
     return str(
-        figure.to_html(  # validated as it was built
-            full_html=False, include_plotlyjs=False, div_id=div_id, config={"displaylogo": False},
+        plotly.io.to_html(  # checked as it was built
+            figure, full_html=False, include_plotlyjs=False, div_id=div_id, config={"displaylogo": False},
             validate=False,
         )
     )
