@@ -18,7 +18,7 @@ from smoothflight.experiments.claims import ClaimResult, evaluate_all
 from smoothflight.experiments.document import Image, to_html, to_markdown
 from smoothflight.experiments.figures import save_png
 from smoothflight.experiments.record import RunRecord
-from smoothflight.experiments.report import RunInfo, build_report
+from smoothflight.experiments.report import RunInfo, drawn, figure_tasks, report_blocks
 from smoothflight.experiments.runner import (
     Backend,
     DaskCluster,
@@ -29,7 +29,8 @@ from smoothflight.experiments.runner import (
 )
 from smoothflight.experiments.scenarios import RunKey, Suite, load_suite, run_keys
 from smoothflight.experiments.table import MetricTable, table_from_records, write_metrics_csv
-from smoothflight.experiments.views import write_views
+from smoothflight.experiments.tasks import run_tasks
+from smoothflight.experiments.views import view_tasks, write_views
 from smoothflight.fsm.variant import Variant
 from smoothflight.sim.vehicle import Vehicle
 from smoothflight.trajectory.plan import DEFAULT_ENDS, EndTangents
@@ -95,22 +96,25 @@ def run_campaign(
         options.suite.name, options.seeds, backend_label(options.backend), options.ends.value, wall, cached,
         options.estimator, options.variant.name,
     )
+    blocks = report_blocks(info, table, claims, records, scenarios, TRACE_SEED)
+    tasks = figure_tasks(blocks, plots=not options.static)
+    if not options.static:
+        tasks += view_tasks(scenarios, options.suite.configs, records, TRACE_SEED)
     drawers = options.backend.workers if isinstance(options.backend, LocalPool) else default_workers()
-    blocks, plots = build_report(
-        info, table, claims, records, scenarios, TRACE_SEED, drawers, plots=not options.static
-    )
+    results = run_tasks(tasks, drawers)
+    report, plots = drawn(blocks, results)
     output_folder(out / "figures")
-    for block in blocks:
+    for block in report:
         if isinstance(block, Image):
             save_png(block.png, out / "figures" / block.name)
-    atomic_write_text(out / "report.md", to_markdown(blocks))
+    atomic_write_text(out / "report.md", to_markdown(report))
     title = "smoothflight campaign: §7 reproduced"
     if options.static:
-        atomic_write_text(out / "report.html", to_html(blocks, title))
+        atomic_write_text(out / "report.html", to_html(report, title))
     else:
         from plotly.offline import get_plotlyjs
 
-        links = write_views(out, scenarios, options.suite.configs, records, TRACE_SEED)
+        links = write_views(out, list(scenarios), results)
         text = f"Flights of seed {TRACE_SEED}, every configuration overlaid, in the viewer:"
-        atomic_write_text(out / "report.html", to_html(blocks, title, plots, get_plotlyjs(), links, text))
+        atomic_write_text(out / "report.html", to_html(report, title, plots, get_plotlyjs(), links, text))
     return CampaignOutcome(keys, records, table, claims, wall)

@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
+from typing import Any
 
 from smoothflight.experiments import figures, interactive
 from smoothflight.experiments.claims import ClaimResult, Verdict
@@ -23,6 +23,7 @@ from smoothflight.experiments.quantities import (
 from smoothflight.experiments.record import RunRecord
 from smoothflight.experiments.scenarios import GROUP_TITLES, GROUPS, RunKey, Scenario
 from smoothflight.experiments.table import MetricTable
+from smoothflight.experiments.tasks import Task
 
 MAX_LISTED_COMPARISONS = 12
 """A claim with more comparisons lists only those that fail (up to this many)."""
@@ -147,20 +148,43 @@ PLOTS = {
 """Each PNG figure's interactive counterpart in ``experiments.interactive``."""
 
 
+DRAWING_COSTS = {"error_figure": 1.2, "effort_figure": 1.1, "path_figure": 0.4, "schedule_figure": 0.35}
+"""CPU seconds a PNG figure takes to draw, about: the grids of bars cost most."""
+PLOT_COST = 0.1
+"""CPU seconds of an interactive plot, about."""
+
+
 def _png(drawing: Drawing) -> bytes:
     return figures.png_bytes(getattr(figures, drawing.function)(*drawing.args))
 
 
-def drawn(blocks: Sequence[Block | Drawing], workers: int = 1) -> list[Block]:
-    """``blocks`` with every Drawing drawn into an Image, on ``workers`` local processes: the figures
-    are independent, and drawing them one after the other was a sixth of the paper suite's time."""
-    drawings = [b for b in blocks if isinstance(b, Drawing)]
-    if workers > 1 and len(drawings) > 1:
-        with ProcessPoolExecutor(max_workers=min(workers, len(drawings))) as pool:
-            pngs = iter(list(pool.map(_png, drawings)))
-    else:
-        pngs = iter([_png(d) for d in drawings])
-    return [Image(b.name, next(pngs), b.caption) if isinstance(b, Drawing) else b for b in blocks]
+def _plot(drawing: Drawing, div_id: str) -> str:
+    plot = getattr(interactive, PLOTS[drawing.function])(*drawing.args, *drawing.plot_args)
+    return interactive.plot_div(plot, div_id)
+
+
+def figure_tasks(blocks: Sequence[Block | Drawing], plots: bool = False) -> list[Task]:
+    """The tasks that draw every Drawing of ``blocks`` as PNG (``png/<name>``) and with ``plots``
+    as an interactive plot too (``plot/<name>``); :func:`drawn` takes their results."""
+    tasks = []
+    for k, d in enumerate(b for b in blocks if isinstance(b, Drawing)):
+        tasks.append(Task(f"png/{d.name}", _png, (d,), DRAWING_COSTS[d.function]))
+        if plots:
+            tasks.append(Task(f"plot/{d.name}", _plot, (d, f"plot-{k}"), PLOT_COST))
+    return tasks
+
+
+def drawn(
+    blocks: Sequence[Block | Drawing], results: Mapping[str, Any]
+) -> tuple[list[Block], dict[str, str]]:
+    """``blocks`` with every Drawing replaced by its Image, and the interactive plots by figure
+    name (those drawn), from the results of :func:`figure_tasks`."""
+    images: list[Block] = [
+        Image(b.name, results[f"png/{b.name}"], b.caption) if isinstance(b, Drawing) else b for b in blocks
+    ]
+    names = [b.name for b in blocks if isinstance(b, Drawing)]
+    plots = {name: results[f"plot/{name}"] for name in names if f"plot/{name}" in results}
+    return images, plots
 
 
 def family_blocks(
@@ -169,7 +193,7 @@ def family_blocks(
     scenarios: Mapping[str, Scenario],
     trace_seed: int,
 ) -> list[Block | Drawing]:
-    """Tables and figures per trajectory family; the figures as Drawings (:func:`drawn` draws them)."""
+    """Tables and figures per trajectory family; the figures as Drawings (:func:`figure_tasks`)."""
     band = figures.baseline_band(table, STATE_QUANTITIES + EFFORT_QUANTITIES)
     blocks: list[Block | Drawing] = [Heading(2, "Results per trajectory family")]
     if band is not None:
@@ -271,28 +295,14 @@ def summary_blocks(info: RunInfo, table: MetricTable, records: Mapping[RunKey, R
     return [Heading(1, "smoothflight campaign: §7 reproduced"), Bullets(tuple(lines))]
 
 
-def interactive_plots(blocks: Sequence[Block | Drawing]) -> dict[str, str]:
-    """The interactive plot of every Drawing in ``blocks``, as HTML, by the Drawing's name."""
-    drawings = [b for b in blocks if isinstance(b, Drawing)]
-    plots = {}
-    for k, d in enumerate(drawings):
-        plot = getattr(interactive, PLOTS[d.function])(*d.args, *d.plot_args)
-        plots[d.name] = interactive.plot_div(plot, f"plot-{k}")
-    return plots
-
-
-def build_report(
+def report_blocks(
     info: RunInfo,
     table: MetricTable,
     results: Sequence[ClaimResult],
     records: Mapping[RunKey, RunRecord],
     scenarios: Mapping[str, Scenario],
     trace_seed: int = 0,
-    workers: int = 1,
-    plots: bool = False,
-) -> tuple[list[Block], dict[str, str]]:
-    """The whole report, its figures drawn on ``workers`` local processes, and with ``plots`` their
-    interactive plots (by figure name; none without)."""
+) -> list[Block | Drawing]:
+    """The whole report, its figures still to draw (:func:`figure_tasks`, :func:`drawn`)."""
     family = family_blocks(table, records, scenarios, trace_seed)
-    blocks = summary_blocks(info, table, records) + claim_blocks(results) + drawn(family, workers)
-    return blocks, interactive_plots(family) if plots else {}
+    return summary_blocks(info, table, records) + claim_blocks(results) + family
