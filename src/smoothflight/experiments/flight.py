@@ -10,6 +10,7 @@ runner caches what it returns.
 
 from __future__ import annotations
 
+import functools
 import time
 from dataclasses import dataclass, field
 
@@ -34,7 +35,7 @@ from smoothflight.sim.metrics import (
 )
 from smoothflight.sim.vehicle import Vehicle
 from smoothflight.trajectory.build import build_plan
-from smoothflight.trajectory.plan import DEFAULT_ENDS, EndTangents
+from smoothflight.trajectory.plan import DEFAULT_ENDS, EndTangents, Plan, PlanOptions
 from smoothflight.view.track import decimated, track_from_log
 
 PAPER_WIND_MPS = 1.0
@@ -76,9 +77,11 @@ def waypoint_miss_m(log: FlightLog, mission: Mission) -> float:
     points = speed_waypoints(mission)
     if points.size == 0:
         return 0.0
-    path = np.column_stack([log["x"], log["y"]])[flight_samples(log)]
-    gaps = np.linalg.norm(path[:, None, :] - points[None, :, :], axis=2)
-    return float(gaps.min(axis=0).mean())
+    flown = flight_samples(log)
+    north = log["x"][flown][:, None] - points[None, :, 0]
+    east = log["y"][flown][:, None] - points[None, :, 1]
+    # The root of the least square is the least distance, and only one root per waypoint is taken.
+    return float(np.sqrt((north * north + east * east).min(axis=0)).mean())
 
 
 def flight_trace(log: FlightLog) -> Trace:
@@ -98,10 +101,17 @@ def flight_trace(log: FlightLog) -> Trace:
     )
 
 
+@functools.lru_cache(maxsize=64)
+def _plan(mission: Mission, options: PlanOptions) -> Plan:
+    """The plan of a mission in one configuration, built once per process: a campaign flies each
+    one with several seeds."""
+    return build_plan(mission, options)
+
+
 def fly_spec(spec: RunSpec):
     """The simulator's Flight of ``spec`` (for the runner and for tests that keep the whole log)."""
     options = spec.variant.plan_options(configuration(spec.config).options(spec.ends))
-    plan = build_plan(spec.scenario.mission, options)
+    plan = _plan(spec.scenario.mission, options)
     estimator = EstimatorSettings(EstimatorKind(spec.estimator))
     settings = SimSettings(
         wind_mps=PAPER_WIND_MPS, seed=spec.seed, estimator=estimator, fsm=spec.variant.fsm_config(FsmConfig())

@@ -139,7 +139,9 @@ def track_from_log(log: FlightLog, label: str, mission: Mission | None = None) -
     offset = float(log.meta[REFERENCE_OFFSET_KEY])
     v_n, v_e, v_d = ned_velocity(log["u"], log["v"], log["w"], log["phi"], log["theta"], log["psi"])
     errors = tracking_errors(log)
-    modes = [LABELS[Mode(int(m))] for m in log["m0"]]
+    # The label of each code once: a log has a few codes over thousands of ticks.
+    names = {code: LABELS[Mode(int(code))] for code in np.unique(log["m0"]).tolist()}
+    modes = [names[code] for code in log["m0"].tolist()]
     return Track(
         label=label,
         t_s=log["t"].copy(),
