@@ -73,7 +73,9 @@ def to_npz_bytes(record: RunRecord, fingerprint: str) -> bytes:
         arrays.update({f"view_{name}": values for name, values in series.items()})
         arrays["view"] = np.array(json.dumps(described, sort_keys=True))
     buffer = io.BytesIO()
-    np.savez_compressed(buffer, **arrays)
+    # Not compressed: deflating the traces' floats would cost the process that owns the cache a
+    # second of CPU time over the paper suite, to save a quarter of the bytes.
+    np.savez(buffer, **arrays)
     return buffer.getvalue()
 
 
