@@ -155,13 +155,11 @@ def scene_figure(
 ) -> tuple[dict[str, Any], list[int], tuple[tuple[tuple[float, float, float], ...], ...]]:
     """The 3-D figure's spec with its slider steps at ``step_times``; also the vehicle markers'
     trace indices and each marker's NED position (m, to the mm) at each step, per track."""
-    scene = go.Figure()
     low, high = _extent(tracks, [m for _, m in marks])
     triad_m = max(TRIAD_MIN_M, TRIAD_SHARE * float(np.max(high - low)))
-    scene.add_trace(_ground(low, high))
+    traces: list[go.Scatter3d | go.Surface] = [_ground(low, high)]
     for mission, waypoints in marks:
-        for trace in _waypoint_traces(waypoints, mission):
-            scene.add_trace(trace)
+        traces += _waypoint_traces(waypoints, mission)
     marker_traces: list[int] = []
     triad_traces: list[int] = []
     for k, track in enumerate(tracks):
@@ -169,7 +167,7 @@ def scene_figure(
         group = f"track{k}"
         rows = drawn_rows(len(track.t_s))
         path = enu(track.position_ned_m[rows])
-        scene.add_trace(
+        traces.append(
             go.Scatter3d(
                 x=f32(path[:, 0]),
                 y=f32(path[:, 1]),
@@ -185,7 +183,7 @@ def scene_figure(
         )
         if track.reference_ned_m is not None:
             ref = enu(track.reference_ned_m[rows])
-            scene.add_trace(
+            traces.append(
                 go.Scatter3d(
                     x=f32(ref[:, 0]),
                     y=f32(ref[:, 1]),
@@ -200,8 +198,8 @@ def scene_figure(
                 ),
             )
         first = step_rows(track.t_s, step_times[:1])[0]
-        marker_traces.append(len(scene.data))
-        scene.add_trace(
+        marker_traces.append(len(traces))
+        traces.append(
             go.Scatter3d(
                 **{k: v for k, v in _marker(track.position_ned_m[first]).items() if k != "type"},
                 mode="markers",
@@ -216,8 +214,8 @@ def scene_figure(
         at_first = slice(first, first + 1)
         triad = _triads(track.position_ned_m[at_first], track.attitude_rad[at_first], triad_m)[0]
         for axis, segment in enumerate(triad):
-            triad_traces.append(len(scene.data))
-            scene.add_trace(
+            triad_traces.append(len(traces))
+            traces.append(
                 go.Scatter3d(
                     **{k: v for k, v in segment.items() if k != "type"},
                     mode="lines",
@@ -228,6 +226,9 @@ def scene_figure(
                     hoverinfo="skip",
                 ),
             )
+    scene = go.Figure()
+    # One call for every trace: adding them one at a time re-checks the figure's data each time.
+    scene.add_traces(traces)
     _scene_layout(scene, step_times, low, high)
     spec = scene.to_dict()
     spec["frames"], markers = _frames(tracks, step_times, marker_traces, triad_traces, triad_m)
