@@ -76,7 +76,8 @@ FIGURES = (
     Figure("campaign_workers", "local worker processes of the campaign figures", "campaign"),
     Figure("campaign_quick_s", "quick suite from an empty result cache, wall", "campaign"),
     Figure("campaign_paper_s", "paper suite from an empty result cache, wall (figures and report included)",
-           "campaign", ("<", 60.0)),
+           "campaign", ("<", 10.0)),
+    Figure("campaign_paper_cpu_s", "the same run's CPU time, the process and its workers", "campaign"),
     Figure("campaign_paper_flights", "flights of the paper suite", "campaign"),
     Figure("campaign_paper_simulated_s", "simulated seconds of the paper suite", "campaign"),
     Figure("campaign_paper_rtf", "the paper suite's simulated s per wall s", "campaign"),
@@ -101,6 +102,8 @@ COMPARISONS = (
                "above 1 when the process waited for a core"),
     Comparison("closed loop: 2 sub-steps against 4", "closed_loop_rtf_2substeps", "closed_loop_rtf",
                "speed-up from halving the plant's sub-steps"),
+    Comparison("paper campaign: CPU time against wall time", "campaign_paper_cpu_s", "campaign_paper_s",
+               "cores kept busy on average (at most the workers, less when the process waited for one)"),
     Comparison("plant alone against the closed loop", "plant_rtf", "closed_loop_rtf",
                "the loop's cost (FSM, autopilot, log, checks) beyond the plant's"),
 )
