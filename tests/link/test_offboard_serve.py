@@ -29,7 +29,7 @@ from smoothflight.trajectory.plan import PlanOptions
 from tests.link.test_companion import MISSION
 
 SRC = Path(__file__).resolve().parents[2] / "src"
-SQUARE_30 = SRC / "smoothflight" / "examples" / "square-30.yaml"
+EXAMPLES = SRC / "smoothflight" / "examples"
 TIMEOUT_S = 240.0
 
 
@@ -85,16 +85,18 @@ def short(tmp_path: Path) -> Path:
 
 
 @pytest.mark.parametrize("flavour", ["px4", "ardupilot"])
-def test_square_30_flown_on_serve_tracks_within_twice_the_onboard_error(flavour):
+@pytest.mark.parametrize("name", ["square-30", "complex"])  # complex: hovers, climbs, turns; ~30 s at 20x
+def test_an_example_flown_on_serve_tracks_within_twice_the_onboard_error(name, flavour):
+    mission = EXAMPLES / f"{name}.yaml"
     port = _free_udp_port()
     served = _serve(port, "--flavour", flavour)
-    code, out, err = _finish(_offboard(SQUARE_30, port, "--json"))
+    code, out, err = _finish(_offboard(mission, port, "--json"))
     assert code == 0, err
     assert _finish(served)[0] == 0
     result = json.loads(out)
     assert result["outcome"] == "completed"
     assert f"{flavour} autopilot" in err
-    onboard = _fly_position_error(SQUARE_30)
+    onboard = _fly_position_error(mission)
     assert result["position_error_m"] <= 2.0 * onboard, (result["position_error_m"], onboard)
 
 

@@ -7,7 +7,9 @@ the streams due at the new simulated time are sent on every link. The links are 
 blocking: at ``--speedup max`` once a millisecond, paced (real time or N× faster) in the wait
 for the tick's wall-clock deadline, so a command is answered within that wait. A tick that ends after
 its deadline is counted as missed and the loop carries on from where the schedule is (it does
-not skip simulated time).
+not skip simulated time); a vehicle more than CATCH_UP_S of simulated time behind restarts its
+schedule from now instead of running flat out to catch up, which a companion paced by the
+vehicle's clock could not follow.
 
 A peer's message is dispatched only when it is whole and valid: garbage, bad CRCs and (with a
 signing key) unsigned, wrongly signed or replayed messages are dropped by pymavlink's parser and
@@ -44,11 +46,14 @@ from smoothflight.link.streams import DEFAULT_RATES_HZ, GPS_RAW_INT_HZ, Streams,
 from smoothflight.mission import Home
 from smoothflight.sim.live import FlightMode, LandedState, LiveEvent, LiveVehicle
 
-__all__ = ["SETPOINT_LOSS_WALL_S", "STATUS_PERIOD_S", "Counts", "VehicleServer"]
+__all__ = ["CATCH_UP_S", "SETPOINT_LOSS_WALL_S", "STATUS_PERIOD_S", "Counts", "VehicleServer"]
 
 SETPOINT_LOSS_WALL_S = 0.25
 """Wall-clock seconds without a setpoint before OFFBOARD counts them lost (beside the simulated
 COM_OF_LOSS_T)."""
+CATCH_UP_S = 0.1
+"""Simulated seconds a paced vehicle may fall behind its wall-clock schedule and still catch up;
+further behind (a process starved for a while), the schedule restarts from now."""
 STATUS_PERIOD_S = 1.0
 """Wall-clock seconds between two status lines (and two checks for silent clients)."""
 
@@ -337,6 +342,7 @@ class VehicleServer:
         """Tick until ``stop()`` names a reason, the flight is over (``once``) or the time is up;
         the reason ("landed", "lost", "time", or stop's)."""
         period = 0.0 if self.speedup is None else self.vehicle.ts / self.speedup
+        catch_up_wall_s = CATCH_UP_S * period / self.vehicle.ts
         wall0 = time.perf_counter()
         next_second = time.monotonic() + STATUS_PERIOD_S
         next_poll = 0.0
@@ -352,6 +358,8 @@ class VehicleServer:
                 if late > 0.0:
                     self.counts.missed_deadlines += 1
                     self.counts.worst_late_ms = max(self.counts.worst_late_ms, 1000.0 * late)
+                    if late > catch_up_wall_s:
+                        wall0 += late
                     self.poll()
                 else:
                     self._wait_until(deadline)
