@@ -1,5 +1,9 @@
 """The mission micro-service against the protocol as a client sees it: every message goes
-through pymavlink's MAVLink 2 packing and parsing on both sides, answers are read field by field."""
+through pymavlink's MAVLink 2 packing and parsing on both sides, answers are read field by field.
+
+Each test runs in both of serve's flavours: PX4 numbers the mission from item 0; ArduPilot keeps
+home as item 0 (its ground stations upload it there and download it back) and numbers the mission
+from 1, so the same mission's items, refusals and reached items are one number higher."""
 
 from __future__ import annotations
 
@@ -87,6 +91,24 @@ class Client:
         self.protocol = protocol
         self.ids = ids
 
+    @property
+    def first(self) -> int:
+        """The sequence number of the mission's first item: 1 where item 0 is home (ArduPilot)."""
+        return 1 if self.protocol.home_item else 0
+
+    def numbered(self, items: list[mavlink2.MAVLink_message]) -> list[mavlink2.MAVLink_message]:
+        """A mission's ``items`` (numbered from 0) as this vehicle's ground station sends them:
+        for ArduPilot home first, as item 0, in the items' own message kind."""
+        if not self.first or not items:
+            return items
+        legacy = items[0].get_type() == "MISSION_ITEM"
+        moved = []
+        for item in items:
+            copy = wire(item, self.ids)
+            copy.seq = item.seq + 1
+            moved.append(copy)
+        return [home_item(legacy), *moved]
+
     def send(self, msg: mavlink2.MAVLink_message, now_s: float = 0.0) -> list[mavlink2.MAVLink_message]:
         return [wire(answer, VEHICLE) for answer in self.protocol.handle(wire(msg, self.ids), now_s)]
 
@@ -114,6 +136,16 @@ def item_int(seq: int, command: int, params=(0.0, 0.0, 0.0, math.nan), x=0, y=0,
     )
 
 
+def home_item(legacy: bool = False) -> mavlink2.MAVLink_message:
+    """Item 0 of an ArduPilot list: home, a waypoint in the global frame (AMSL)."""
+    if legacy:
+        return mavlink2.MAVLink_mission_item_message(
+            *VEHICLE, 0, 0, 16, 0, 1, 0, 0, 0, 0, HOME.lat_deg, HOME.lon_deg, HOME.alt_amsl_m
+        )
+    lat, lon = round(HOME.lat_deg * 1e7), round(HOME.lon_deg * 1e7)
+    return item_int(0, 16, x=lat, y=lon, z=HOME.alt_amsl_m, frame=0)
+
+
 def square_items() -> list[mavlink2.MAVLink_message]:
     """Take off to 10 m, 3 m/s, two corners of a 20 m square, land at the second."""
     north, corner = lat_lon(20.0, 0.0), lat_lon(20.0, 20.0)
@@ -136,7 +168,9 @@ SQUARE_WAYPOINTS = [
 
 
 def upload(client: Client, items: list[mavlink2.MAVLink_message], now_s: float = 0.0):
-    """Count, then each item as requested; returns the last answers."""
+    """Count, then each item as requested (the mission's ``items`` as the client numbers them:
+    ``Client.numbered``); returns the last answers."""
+    items = client.numbered(items)
     answers = client.send(mavlink2.MAVLink_mission_count_message(*VEHICLE, len(items)), now_s)
     for item in items:
         assert answers[0].get_type() in ("MISSION_REQUEST_INT", "MISSION_REQUEST")
@@ -161,20 +195,24 @@ def vehicle() -> Vehicle:
     return Vehicle()
 
 
+def protocol_for(vehicle, flavour: str) -> MissionProtocol:
+    return MissionProtocol(vehicle, HOME, home_item=flavour == "ardupilot")
+
+
 @pytest.fixture
-def client(vehicle: Vehicle) -> Client:
-    return Client(MissionProtocol(vehicle, HOME))
+def client(vehicle: Vehicle, flavour: str) -> Client:
+    return Client(protocol_for(vehicle, flavour))
 
 
 def test_int_upload_is_requested_item_by_item_and_flown_as_translated(client, vehicle):
-    answers = client.send(mavlink2.MAVLink_mission_count_message(*VEHICLE, 5))
+    items = client.numbered(square_items())
+    answers = client.send(mavlink2.MAVLink_mission_count_message(*VEHICLE, len(items)))
     (request,) = answers
     assert request.get_type() == "MISSION_REQUEST_INT"
     assert (request.target_system, request.target_component, request.seq, request.mission_type) == (
         *GCS, 0, mavlink2.MAV_MISSION_TYPE_MISSION,
     )  # fmt: skip
     assert (request.get_srcSystem(), request.get_srcComponent()) == VEHICLE
-    items = square_items()
     for item in items[:-1]:
         (request,) = client.send(item)
         assert request.get_type() == "MISSION_REQUEST_INT" and request.seq == item.seq + 1
@@ -182,24 +220,24 @@ def test_int_upload_is_requested_item_by_item_and_flown_as_translated(client, ve
     assert answers[0].get_type() == "MISSION_ACK"
     assert (answers[0].target_system, answers[0].target_component) == GCS
     assert answers[0].type == mavlink2.MAV_MISSION_ACCEPTED
-    assert "mission accepted: 5 items, 5 waypoints" in texts(answers)
+    assert f"mission accepted: {len(items)} items, 5 waypoints" in texts(answers)
     assert_waypoints(vehicle.mission, SQUARE_WAYPOINTS, INT_RESOLUTION_M)
 
 
 def test_legacy_upload_is_answered_in_legacy_requests(client, vehicle):
     # LOCAL_NED items: x north, y east, z down, in metres (exact in float32)
-    items = [
+    items = client.numbered([
         mavlink2.MAVLink_mission_item_message(*VEHICLE, 0, 1, 22, 0, 1, 0, 0, 0, 0, 0.0, 0.0, -8.0),
         mavlink2.MAVLink_mission_item_message(*VEHICLE, 1, 1, 16, 0, 1, 4.0, 0, 0, 0, 15.0, 0.0, -8.0),
         mavlink2.MAVLink_mission_item_message(*VEHICLE, 2, 1, 21, 0, 1, 0, 0, 0, 0, 15.0, 0.0, 0.0),
-    ]
-    (request,) = client.send(mavlink2.MAVLink_mission_count_message(*VEHICLE, 3))
+    ])
+    (request,) = client.send(mavlink2.MAVLink_mission_count_message(*VEHICLE, len(items)))
     assert request.get_type() == "MISSION_REQUEST_INT"  # a client's kind is known from its first item
-    (request,) = client.send(items[0])
-    assert request.get_type() == "MISSION_REQUEST" and request.seq == 1 and request.target_system == GCS[0]
-    (request,) = client.send(items[1])
-    assert request.get_type() == "MISSION_REQUEST" and request.seq == 2
-    answers = client.send(items[2])
+    for item in items[:-1]:
+        (request,) = client.send(item)
+        assert request.get_type() == "MISSION_REQUEST" and request.seq == item.seq + 1
+        assert request.target_system == GCS[0]
+    answers = client.send(items[-1])
     assert acks(answers) == [mavlink2.MAV_MISSION_ACCEPTED]
     # param 1 of the waypoint: a 4 s hold, into which the landing's approach merges; between
     # the two stops a pass-through point at the cruise speed (§5: no two stops in a row)
@@ -208,7 +246,7 @@ def test_legacy_upload_is_answered_in_legacy_requests(client, vehicle):
         [(0, 0, 0, 0, 0), (0, 0, 8, 0, 0), (7.5, 0, 8, 5.0, 0), (15, 0, 8, 0, 4.0), (15, 0, 0, 0, 0)],
     )
     # the next upload of this client starts in its kind; another client's in the INT kind
-    (request,) = client.send(mavlink2.MAVLink_mission_count_message(*VEHICLE, 3))
+    (request,) = client.send(mavlink2.MAVLink_mission_count_message(*VEHICLE, len(items)))
     assert request.get_type() == "MISSION_REQUEST"
     client.send(mavlink2.MAVLink_mission_ack_message(*VEHICLE, mavlink2.MAV_MISSION_OPERATION_CANCELLED))
     (request,) = Client(client.protocol, SCRIPT).send(mavlink2.MAVLink_mission_count_message(*VEHICLE, 3))
@@ -242,7 +280,7 @@ def same_params(a, b) -> bool:
 
 
 def test_download_gives_back_the_uploaded_items(client):
-    items = [wire(item, GCS) for item in square_items()]
+    items = [wire(item, GCS) for item in client.numbered(square_items())]
     upload(client, square_items())
     got = download(client)
     assert len(got) == len(items)
@@ -254,8 +292,8 @@ def test_download_gives_back_the_uploaded_items(client):
 def test_legacy_download_of_an_int_upload_carries_degrees(client):
     items = square_items()
     upload(client, items)
-    for sent, back in zip(items, download(client, legacy=True), strict=True):
-        scale = 1e7 if sent.frame == 3 else 1.0
+    for sent, back in zip(client.numbered(items), download(client, legacy=True), strict=True):
+        scale = 1e7 if sent.frame in (0, 3) else 1.0
         assert back.x == float32(sent.x / scale)  # degrees in float32: 4e-6° (0.4 m) apart at 47°
         assert back.y == float32(sent.y / scale)
 
@@ -263,13 +301,16 @@ def test_legacy_download_of_an_int_upload_carries_degrees(client):
 def test_a_mission_loaded_from_a_file_downloads_as_its_export(client, vehicle):
     vehicle.mission = load_mission("src/smoothflight/examples/square-30.yaml")
     got = download(client)
+    if client.first:
+        assert (got[0].command, got[0].frame, got[0].x, got[0].y) == (16, 0, *lat_lon(0.0, 0.0))
+        assert got[0].z == pytest.approx(HOME.alt_amsl_m)
     items = tuple(
         mavlink.MissionItem(f"item {m.seq}", m.command, m.frame,
                             (m.param1, m.param2, m.param3, m.param4, m.x / 1e7, m.y / 1e7, m.z), m.seq)
         if m.frame == 3 else
         mavlink.MissionItem(f"item {m.seq}", m.command, m.frame,
                             (m.param1, m.param2, m.param3, m.param4, m.x, m.y, m.z), m.seq)
-        for m in got
+        for m in got[client.first:]
     )  # fmt: skip
     # read back with the vehicle's default speed, as an upload of the list would be
     source = mavlink.MissionSource(items, HOME, "download", "back", vehicle.cruise_speed_mps)
@@ -301,7 +342,8 @@ def test_an_unsupported_command_is_refused_and_the_mission_kept(client, vehicle,
     items.insert(2, item_int(2, 183, params=(1.0, 1500.0, 0.0, 0.0), frame=2))  # DO_SET_SERVO
     items = [item_int(k, m.command, (m.param1, m.param2, m.param3, m.param4), m.x, m.y, m.z, m.frame)
              for k, m in enumerate(items)]  # fmt: skip
-    refused(client, vehicle, items, mavlink2.MAV_MISSION_UNSUPPORTED, "item 2", "DO_SET_SERVO (183)")
+    refused(client, vehicle, items, mavlink2.MAV_MISSION_UNSUPPORTED, f"item {2 + client.first}",
+            "DO_SET_SERVO (183)")
 
 
 def _with_delay(seconds: float) -> list[mavlink2.MAVLink_message]:
@@ -326,7 +368,8 @@ def test_a_nav_delay_hovers_at_the_waypoint_before_it(client, vehicle):
 
 
 def test_a_nav_delay_until_a_time_of_day_names_param_1(client, vehicle, flown):
-    refused(client, vehicle, _with_delay(-1.0), mavlink2.MAV_MISSION_INVALID_PARAM1, "item 3", "time of day")
+    where = f"item {3 + client.first}"
+    refused(client, vehicle, _with_delay(-1.0), mavlink2.MAV_MISSION_INVALID_PARAM1, where, "time of day")
 
 
 @pytest.mark.parametrize("frame", [10, 14])  # terrain altitude; a reserved number
@@ -334,34 +377,38 @@ def test_a_frame_that_cannot_place_the_item_is_refused(client, vehicle, flown, f
     items = square_items()
     m = items[3]
     items[3] = item_int(3, 16, x=m.x, y=m.y, z=10.0, frame=frame)
-    refused(client, vehicle, items, mavlink2.MAV_MISSION_UNSUPPORTED_FRAME, "mission upload: item 3: ")
+    refused(client, vehicle, items, mavlink2.MAV_MISSION_UNSUPPORTED_FRAME,
+            f"mission upload: item {3 + client.first}: ")
 
 
 def test_a_speed_above_the_limit_is_refused(client, vehicle, flown):
     items = square_items()
     items[1] = item_int(1, 178, params=(1.0, 12.0, -1.0, 0.0), frame=2)
     rule = "speed 12.0 m/s is above the maximum 10.0"
-    refused(client, vehicle, items, mavlink2.MAV_MISSION_INVALID, "item 2", rule)
+    refused(client, vehicle, items, mavlink2.MAV_MISSION_INVALID, f"item {2 + client.first}", rule)
 
 
 def test_a_negative_hold_time_names_param_1(client, vehicle, flown):
     items = square_items()
     m = items[2]
     items[2] = item_int(2, 16, params=(-3.0, 0.0, 0.0, math.nan), x=m.x, y=m.y, z=10.0)
-    refused(client, vehicle, items, mavlink2.MAV_MISSION_INVALID_PARAM1, "item 2", "hold time (param 1)")
+    refused(client, vehicle, items, mavlink2.MAV_MISSION_INVALID_PARAM1, f"item {2 + client.first}",
+            "hold time (param 1)")
 
 
 def test_a_takeoff_to_the_ground_names_param_7(client, vehicle, flown):
     items = square_items()
     items[0] = item_int(0, 22, z=-1.0)
-    refused(client, vehicle, items, mavlink2.MAV_MISSION_INVALID_PARAM7, "item 0", "takeoff altitude")
+    refused(client, vehicle, items, mavlink2.MAV_MISSION_INVALID_PARAM7, f"item {client.first}",
+            "takeoff altitude")
 
 
 def test_a_latitude_out_of_range_names_param_5(client, vehicle, flown):
     items = square_items()
     m = items[2]
     items[2] = item_int(2, 16, x=950_000_000, y=m.y, z=10.0)
-    refused(client, vehicle, items, mavlink2.MAV_MISSION_INVALID_PARAM5_X, "item 2", "latitude 95.0")
+    refused(client, vehicle, items, mavlink2.MAV_MISSION_INVALID_PARAM5_X, f"item {2 + client.first}",
+            "latitude 95.0")
 
 
 def test_a_turn_with_no_room_is_refused(client, vehicle, flown):
@@ -373,7 +420,7 @@ def test_a_turn_with_no_room_is_refused(client, vehicle, flown):
         item_int(2, 16, x=there[0], y=there[1], z=10.0),
         item_int(3, 16, params=(2.0, 0.0, 0.0, math.nan), x=back[0], y=back[1], z=10.0),
     ]
-    refused(client, vehicle, items, mavlink2.MAV_MISSION_INVALID, "item 2", "turn")
+    refused(client, vehicle, items, mavlink2.MAV_MISSION_INVALID, f"item {2 + client.first}", "turn")
 
 
 def test_a_list_with_nothing_to_fly_is_refused(client, vehicle, flown):
@@ -407,11 +454,11 @@ def test_a_list_beyond_the_store_is_refused_for_space(client):
 
 
 def test_a_truncated_upload_times_out_as_the_protocol_says(client, vehicle, flown):
-    items = square_items()
+    items = client.numbered(square_items())
     t0 = 100.0
-    client.send(mavlink2.MAVLink_mission_count_message(*VEHICLE, 5), t0)
+    client.send(mavlink2.MAVLink_mission_count_message(*VEHICLE, len(items)), t0)
     client.send(items[0], t0)
-    client.send(items[1], t0 + 0.2)  # the client stops after item 1
+    client.send(items[1], t0 + 0.2)  # the client stops after its second item
     last = t0 + 0.2
     assert client.poll(last + ITEM_TIMEOUT_S - 0.01) == []
     for retry in range(1, ITEM_RETRIES + 1):
@@ -420,15 +467,15 @@ def test_a_truncated_upload_times_out_as_the_protocol_says(client, vehicle, flow
         assert client.poll(last + retry * ITEM_TIMEOUT_S + 0.5) == []
     answers = client.poll(last + (ITEM_RETRIES + 1) * ITEM_TIMEOUT_S)
     assert acks(answers) == [mavlink2.MAV_MISSION_OPERATION_CANCELLED]
-    assert "item 2 of 5 never came; the mission is kept" in texts(answers)
+    assert f"item 2 of {len(items)} never came; the mission is kept" in texts(answers)
     assert vehicle.mission is flown
     assert client.send(items[2], last + 20.0) == []  # the transfer is over
     assert client.poll(last + 30.0) == []
 
 
 def test_a_wrong_sequence_number_is_asked_again(client, vehicle):
-    items = square_items()
-    client.send(mavlink2.MAVLink_mission_count_message(*VEHICLE, 5))
+    items = client.numbered(square_items())
+    client.send(mavlink2.MAVLink_mission_count_message(*VEHICLE, len(items)))
     client.send(items[0])
     for wrong in (items[0], items[3]):  # a repeat, a skip
         (request,) = client.send(wrong)
@@ -439,11 +486,11 @@ def test_a_wrong_sequence_number_is_asked_again(client, vehicle):
     assert_waypoints(vehicle.mission, SQUARE_WAYPOINTS, INT_RESOLUTION_M)
 
 
-def test_a_second_client_waits_for_the_first_upload(vehicle):
-    protocol = MissionProtocol(vehicle, HOME)
+def test_a_second_client_waits_for_the_first_upload(vehicle, flavour):
+    protocol = protocol_for(vehicle, flavour)
     gcs, script = Client(protocol, GCS), Client(protocol, SCRIPT)
-    items = square_items()
-    gcs.send(mavlink2.MAVLink_mission_count_message(*VEHICLE, 5))
+    items = gcs.numbered(square_items())
+    gcs.send(mavlink2.MAVLink_mission_count_message(*VEHICLE, len(items)))
     answers = script.send(mavlink2.MAVLink_mission_count_message(*VEHICLE, 2))
     assert acks(answers) == [mavlink2.MAV_MISSION_ERROR] and answers[0].target_system == SCRIPT[0]
     assert script.send(items[0]) == []  # not its transfer
@@ -480,15 +527,18 @@ def test_reached_waypoints_are_reported_as_their_items(client, vehicle):
     upload(client, square_items())
     protocol = client.protocol
     # waypoints: ground start, top of takeoff (item 0), north (item 2), corner (item 3 and the
-    # landing's approach), touchdown (item 4)
-    expected = {0: [], 1: [0], 2: [2], 3: [3], 4: [4]}
+    # landing's approach), touchdown (item 4); with home as item 0, each one number higher
+    first = client.first
+    expected = {0: [], 1: [0 + first], 2: [2 + first], 3: [3 + first], 4: [4 + first]}
     for waypoint, seqs in expected.items():
         vehicle.current_waypoint = min(waypoint + 1, 4)
         answers = [wire(m, VEHICLE) for m in protocol.on_event(Event("reached", waypoint))]
         assert [m.seq for m in answers if m.get_type() == "MISSION_ITEM_REACHED"] == seqs
     vehicle.current_waypoint = 2
     current = wire(protocol.current(), VEHICLE)
-    assert (current.seq, current.total, current.mission_state) == (2, 5, mavlink2.MISSION_STATE_PAUSED)
+    # the total leaves out a home kept as item 0 (MISSION_CURRENT's definition)
+    state = (current.seq, current.total, current.mission_state)
+    assert state == (2 + first, 5, mavlink2.MISSION_STATE_PAUSED)
     vehicle.flight_mode = Mode.MISSION
     assert wire(protocol.current(), VEHICLE).mission_state == mavlink2.MISSION_STATE_ACTIVE
     vehicle.flight_mode = Mode.READY
@@ -499,12 +549,15 @@ def test_reached_waypoints_are_reported_as_their_items(client, vehicle):
 
 def test_set_current_flies_to_the_waypoint_of_the_item(client, vehicle):
     upload(client, square_items())
-    (current,) = client.send(mavlink2.MAVLink_mission_set_current_message(*VEHICLE, 3))
-    assert vehicle.set_calls == [3] and current.seq == 3
-    (current,) = client.send(mavlink2.MAVLink_mission_set_current_message(*VEHICLE, 1))  # the speed change
-    assert vehicle.set_calls == [3, 2] and current.seq == 2
+    first = client.first
+    (current,) = client.send(mavlink2.MAVLink_mission_set_current_message(*VEHICLE, 3 + first))
+    assert vehicle.set_calls == [3] and current.seq == 3 + first
+    speed_change = mavlink2.MAVLink_mission_set_current_message(*VEHICLE, 1 + first)
+    (current,) = client.send(speed_change)
+    assert vehicle.set_calls == [3, 2] and current.seq == 2 + first
     answers = client.send(mavlink2.MAVLink_mission_set_current_message(*VEHICLE, 9))
-    assert "item 9 is not an item of the mission (5 items)" in texts(answers) and vehicle.set_calls == [3, 2]
+    line = f"item 9 is not an item of the mission ({5 + first} items)"
+    assert line in texts(answers) and vehicle.set_calls == [3, 2]
 
 
 def test_clear_all_and_an_empty_upload_clear_the_mission(client, vehicle, flown):
@@ -518,7 +571,10 @@ def test_clear_all_and_an_empty_upload_clear_the_mission(client, vehicle, flown)
     upload(client, square_items())
     assert acks(client.send(mavlink2.MAVLink_mission_count_message(*VEHICLE, 0))) == [0]
     assert vehicle.mission is None
-    assert download(client) == []
+    # ArduPilot's list always holds its home, item 0
+    assert [(m.seq, m.command, m.frame, m.x, m.y) for m in download(client)] == (
+        [(0, 16, 0, *lat_lon(0.0, 0.0))] if client.first else []
+    )
     current = wire(client.protocol.current(), VEHICLE)
     assert (current.total, current.mission_state) == (0, mavlink2.MISSION_STATE_NO_MISSION)
 
@@ -575,11 +631,14 @@ _step = st.one_of(
 )
 
 
+@pytest.mark.parametrize("home_item", [False, True])
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(steps=st.lists(_step, max_size=25), flying=st.booleans())
-def test_any_sequence_of_mission_messages_leaves_a_valid_mission_or_the_previous_one(steps, flying):
+def test_any_sequence_of_mission_messages_leaves_a_valid_mission_or_the_previous_one(
+    home_item, steps, flying
+):
     vehicle = Vehicle(flying=flying, flight_mode=Mode.LOITER if flying else Mode.READY)
-    protocol = MissionProtocol(vehicle, HOME)
+    protocol = MissionProtocol(vehicle, HOME, home_item=home_item)
     clients = {ids: Client(protocol, ids) for ids in (GCS, SCRIPT)}
     now = 0.0
     for action, arg, msg in steps:
@@ -588,7 +647,7 @@ def test_any_sequence_of_mission_messages_leaves_a_valid_mission_or_the_previous
             now += arg
             answers = clients[GCS].poll(now)
         elif action == "square":
-            items = square_items()
+            items = clients[arg].numbered(square_items())
             answers = clients[arg].send(mavlink2.MAVLink_mission_count_message(*VEHICLE, len(items)), now)
             for item in items:
                 answers += clients[arg].send(item, now)
@@ -610,7 +669,7 @@ def test_a_file_mission_reports_its_exported_items(client, vehicle):
     last = len(vehicle.mission.waypoints) - 1
     (reached, current) = protocol.on_event(Event("reached", last))
     assert commands[reached.seq] == mavlink.MavCmd.NAV_LAND and reached.seq == len(commands) - 1
-    assert current.total == len(commands)
+    assert current.total == len(commands) - client.first  # without a home kept as item 0
     # the top of the takeoff and its 5 s hover: NAV_TAKEOFF then NAV_LOITER_TIME
     answers = protocol.on_event(Event("reached", 1))
     seqs = [m.seq for m in answers if m.get_type() == "MISSION_ITEM_REACHED"]

@@ -1,6 +1,7 @@
 """The mission protocol on the real live vehicle (``sim.live.LiveVehicle``): an uploaded list is
 planned and flown, a refusal leaves the vehicle's mission, in flight only a holding vehicle takes
-a new one, and a flight's reached waypoints come back as the uploaded items."""
+a new one, and a flight's reached waypoints come back as the uploaded items; in both flavours
+(ArduPilot: home is item 0, the mission's items one number higher)."""
 
 from __future__ import annotations
 
@@ -11,12 +12,12 @@ from smoothflight.link.mission_protocol import MissionProtocol
 from smoothflight.sim.live import FlightMode, LiveVehicle
 from smoothflight.sim.loop import SimSettings
 from tests.link.test_mission_protocol import (
-    HOME,
     VEHICLE,
     Client,
     acks,
     item_int,
     lat_lon,
+    protocol_for,
     texts,
     upload,
     wire,
@@ -49,23 +50,25 @@ def fly(vehicle: LiveVehicle, protocol: MissionProtocol, until) -> list[mavlink2
     raise AssertionError("the vehicle did not get there within a minute")
 
 
-def test_an_uploaded_list_is_flown_and_its_items_reported_as_reached():
+def test_an_uploaded_list_is_flown_and_its_items_reported_as_reached(flavour):
     vehicle = LiveVehicle(SimSettings(wind_mps=0.0))
-    protocol = MissionProtocol(vehicle, HOME)
+    protocol = protocol_for(vehicle, flavour)
     client = Client(protocol)
     assert acks(upload(client, hop_items())) == [mavlink2.MAV_MISSION_ACCEPTED]
     assert vehicle.plan is not None and vehicle.plan.mission is vehicle.mission
     vehicle.start_mission()
     sent = fly(vehicle, protocol, lambda: not vehicle.armed)
     reached = [m.seq for m in sent if m.get_type() == "MISSION_ITEM_REACHED"]
-    assert reached == [0, 2, 3]  # the takeoff, the waypoint, the landing; not the speed change
+    first = client.first
+    # the takeoff, the waypoint, the landing; not the speed change, nor ArduPilot's home
+    assert reached == [0 + first, 2 + first, 3 + first]
     final = [m for m in sent if m.get_type() == "MISSION_CURRENT"][-1]
-    assert (final.seq, final.total, final.mission_state) == (3, 4, mavlink2.MISSION_STATE_COMPLETE)
+    assert (final.seq, final.total, final.mission_state) == (3 + first, 4, mavlink2.MISSION_STATE_COMPLETE)
 
 
-def test_in_flight_a_new_list_is_denied_until_the_vehicle_holds():
+def test_in_flight_a_new_list_is_denied_until_the_vehicle_holds(flavour):
     vehicle = LiveVehicle(SimSettings(wind_mps=0.0))
-    protocol = MissionProtocol(vehicle, HOME)
+    protocol = protocol_for(vehicle, flavour)
     client = Client(protocol)
     upload(client, hop_items())
     first = vehicle.mission
@@ -80,9 +83,9 @@ def test_in_flight_a_new_list_is_denied_until_the_vehicle_holds():
     assert vehicle.mission is not first
 
 
-def test_a_list_beyond_the_envelope_is_refused_by_the_vehicle_and_the_mission_kept():
+def test_a_list_beyond_the_envelope_is_refused_by_the_vehicle_and_the_mission_kept(flavour):
     vehicle = LiveVehicle(SimSettings(wind_mps=0.0))
-    protocol = MissionProtocol(vehicle, HOME)
+    protocol = protocol_for(vehicle, flavour)
     client = Client(protocol)
     upload(client, hop_items())
     first = vehicle.mission
@@ -96,9 +99,11 @@ def test_a_list_beyond_the_envelope_is_refused_by_the_vehicle_and_the_mission_ke
     ]
     answers = upload(client, items)
     assert acks(answers) == [mavlink2.MAV_MISSION_INVALID], texts(answers)
-    assert "mission upload: item 2: the reference climbs or descends at up to" in texts(answers)
+    where = f"mission upload: item {2 + client.first}: "
+    assert f"{where}the reference climbs or descends at up to" in texts(answers)
     assert vehicle.mission is first
+    request = mavlink2.MAVLink_mission_request_int_message(*VEHICLE, 2 + client.first)
     assert [m.command for m in (wire(m, VEHICLE) for m in protocol.handle(
-        wire(mavlink2.MAVLink_mission_request_int_message(*VEHICLE, 2), (255, 190)), 0.0))] == [
+        wire(request, (255, 190)), 0.0))] == [
         mavlink.MavCmd.NAV_WAYPOINT
     ]  # fmt: skip

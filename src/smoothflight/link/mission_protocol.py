@@ -316,11 +316,12 @@ class MissionProtocol:
         return [*reached, self.current()] if reached else []
 
     def current(self) -> mavlink2.MAVLink_mission_current_message:
-        """MISSION_CURRENT: the item being flown to, the number of items and the mission state."""
+        """MISSION_CURRENT: the item being flown to, the number of items (a home kept as item 0
+        left out, as the message defines it) and the mission state."""
         stored = self._vehicle_stored()
         if stored is None:
             return mavlink2.MAVLink_mission_current_message(0, 0, mavlink2.MISSION_STATE_NO_MISSION)
-        total = len(stored.items)
+        total = len(stored.items) - (1 if self.home_item else 0)
         seq = self._current_seq(stored)
         if self.vehicle.flight_mode.name == "MISSION":
             self._started, self._complete = True, False
@@ -457,8 +458,17 @@ class MissionProtocol:
         return [items[seq].message(seq, partner, current, legacy)]
 
     def _download_items(self) -> tuple[StoredItem, ...]:
+        """The items a client downloads; without a mission, ArduPilot's list still holds home."""
         stored = self._vehicle_stored()
-        return stored.items if stored is not None else ()
+        if stored is not None:
+            return stored.items
+        return (self._home_stored(),) if self.home_item else ()
+
+    def _home_stored(self) -> StoredItem:
+        """Home as ArduPilot's item 0: a waypoint in the global frame, its altitude AMSL."""
+        home = self.home
+        params = (0.0, 0.0, 0.0, 0.0, home.lat_deg, home.lon_deg, home.alt_amsl_m)
+        return StoredItem(mavlink2.MAV_CMD_NAV_WAYPOINT, mavlink2.MAV_FRAME_GLOBAL, params)
 
     # -- the vehicle's mission ----------------------------------------------------------------
 
@@ -485,11 +495,7 @@ class MissionProtocol:
         if len(mapping) != len(mission.waypoints):
             mapping = ()
         if self.home_item:
-            home = StoredItem(
-                mavlink2.MAV_CMD_NAV_WAYPOINT, mavlink2.MAV_FRAME_GLOBAL,
-                (0.0, 0.0, 0.0, 0.0, self.home.lat_deg, self.home.lon_deg, self.home.alt_amsl_m),
-            )
-            items, mapping = (home, *items), _shifted(mapping, 1)
+            items, mapping = (self._home_stored(), *items), _shifted(mapping, 1)
         self._stored = _Stored(mission, items, mapping)
         return self._stored
 
