@@ -1,6 +1,6 @@
 """The served vehicle against pymavlink clients: commands and their acks, message rates on the
 simulated clock, two clients at once, signing, garbage on the port. Each test runs ``serve`` at
-20× for a bounded simulated time."""
+20× for a bounded simulated time, in both flavours (``flavour``: PX4, ArduPilot Copter)."""
 
 from __future__ import annotations
 
@@ -14,7 +14,16 @@ from hypothesis import strategies as st
 
 from smoothflight.cli.main import main
 from smoothflight.example_missions import example
-from tests.link.station import command, heartbeat, mavutil, port_of, serve_process, serving, station
+from tests.link.station import (
+    command,
+    custom_mode,
+    heartbeat,
+    mavutil,
+    port_of,
+    serve_process,
+    serving,
+    station,
+)
 
 M = mavutil.mavlink
 NAN = float("nan")
@@ -37,10 +46,13 @@ def armed(conn) -> bool:
     return bool(msg.base_mode & M.MAV_MODE_FLAG_SAFETY_ARMED)
 
 
-def test_commands_are_acked_as_px4_does():
+AUTOPILOTS = {"px4": M.MAV_AUTOPILOT_PX4, "ardupilot": M.MAV_AUTOPILOT_ARDUPILOTMEGA}
+
+
+def test_commands_are_acked_as_the_autopilot_does(flavour):
     gcs = station()
-    with serving([HOVER, "--speedup", "20", "--max-time", "200"], [gcs]) as served:
-        heartbeat(gcs)
+    with serving([HOVER, "--speedup", "20", "--max-time", "200", "--flavour", flavour], [gcs]) as served:
+        assert heartbeat(gcs).autopilot == AUTOPILOTS[flavour]
         version = command(gcs, M.MAV_CMD_REQUEST_MESSAGE, M.MAVLINK_MSG_ID_AUTOPILOT_VERSION)
         assert version.result == M.MAV_RESULT_ACCEPTED
         caps = wait_for(gcs, "AUTOPILOT_VERSION").capabilities
@@ -66,16 +78,59 @@ def test_commands_are_acked_as_px4_does():
         assert wait_for(gcs, "COMMAND_ACK").result == M.MAV_RESULT_ACCEPTED
         top = wait_for(gcs, "GLOBAL_POSITION_INT", 30.0, where=lambda m: m.relative_alt > 2900)
         assert top is not None
-        # In the air, a disarm needs PX4's force magic.
+        # In the air, a disarm needs the force magic (PX4 and ArduPilot alike).
         assert command(gcs, M.MAV_CMD_COMPONENT_ARM_DISARM, 0).result == M.MAV_RESULT_DENIED
         assert armed(gcs)
         assert served.thread.is_alive()
     assert served.join(60.0) == 0
 
 
-def test_message_rates_follow_the_simulated_clock_and_set_message_interval():
+MODES = {
+    "ready": ((4, 1), 0),  # AUTO.READY; STABILIZE, Copter's mode on the ground
+    "takeoff": ((4, 2), 4),  # AUTO.TAKEOFF; Copter takes off in GUIDED
+    "hold": ((4, 3), 5),  # AUTO.LOITER; LOITER
+    "rtl": ((4, 5), 6),
+    "land": ((4, 6), 9),
+}
+"""Each mode as PX4 (main, sub) and as ArduPilot Copter's number (mavlink-vehicle reference)."""
+
+
+def test_modes_are_commanded_and_shown_in_the_flavours_numbers(flavour):
+    px4 = flavour == "px4"
+
+    def shown(name: str) -> int:
+        (main, sub), copter = MODES[name]
+        return custom_mode(main, sub) if px4 else copter
+
+    def set_mode(name: str) -> int:
+        (main, sub), copter = MODES[name]
+        params = (main, sub) if px4 else (copter, 0)
+        return command(gcs, M.MAV_CMD_DO_SET_MODE, M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, *params).result
+
+    def seen(name: str) -> bool:
+        return wait_for(gcs, "HEARTBEAT", where=lambda m: m.custom_mode == shown(name)) is not None
+
     gcs = station()
-    with serving(["--speedup", "20", "--max-time", "60"], [gcs]) as served:
+    args = [HOVER, "--speedup", "20", "--max-time", "300", "--once", "--flavour", flavour]
+    with serving(args, [gcs]) as served:
+        assert heartbeat(gcs).custom_mode == shown("ready")
+        assert command(gcs, M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
+        assert command(gcs, M.MAV_CMD_NAV_TAKEOFF, *[NAN] * 7).result == M.MAV_RESULT_ACCEPTED
+        assert seen("takeoff")
+        assert wait_for(gcs, "GLOBAL_POSITION_INT", 30.0, where=lambda m: m.relative_alt > 2000) is not None
+        for name in ("hold", "rtl", "land"):
+            assert set_mode(name) == M.MAV_RESULT_ACCEPTED, name
+            assert seen(name), name
+        # a number the family has no mode for
+        unknown = (8, 0) if px4 else (99, 0)
+        ack = command(gcs, M.MAV_CMD_DO_SET_MODE, M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, *unknown)
+        assert ack.result == M.MAV_RESULT_DENIED
+        assert served.join(60.0) == 0  # landed and disarmed (--once)
+
+
+def test_message_rates_follow_the_simulated_clock_and_set_message_interval(flavour):
+    gcs = station()
+    with serving(["--speedup", "20", "--max-time", "60", "--flavour", flavour], [gcs]) as served:
         heartbeat(gcs)
         ack = command(gcs, M.MAV_CMD_SET_MESSAGE_INTERVAL, M.MAVLINK_MSG_ID_ATTITUDE, 500_000)  # 2 Hz
         assert ack.result == M.MAV_RESULT_ACCEPTED
@@ -101,9 +156,10 @@ def test_message_rates_follow_the_simulated_clock_and_set_message_interval():
         assert rate == pytest.approx(hz, rel=0.05), kind
 
 
-def test_two_clients_see_the_same_vehicle_and_each_gets_its_own_acks():
+def test_two_clients_see_the_same_vehicle_and_each_gets_its_own_acks(flavour):
     gcs, script = station(), station(254)
-    with serving([HOVER, "--speedup", "20", "--max-time", "100"], [gcs, script]) as served:
+    args = [HOVER, "--speedup", "20", "--max-time", "100", "--flavour", flavour]
+    with serving(args, [gcs, script]) as served:
         for conn in (gcs, script):
             assert heartbeat(conn).get_srcSystem() == 1
         assert command(script, M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
@@ -112,13 +168,13 @@ def test_two_clients_see_the_same_vehicle_and_each_gets_its_own_acks():
     assert served.join(30.0) == 0
 
 
-def test_signing_drops_unsigned_and_replayed_commands(tmp_path, capsys):
+def test_signing_drops_unsigned_and_replayed_commands(tmp_path, capsys, flavour):
     key = bytes(range(32))
     key_file = tmp_path / "key.hex"
     key_file.write_text(key.hex() + "\n")
     gcs = station()
-    with serving([HOVER, "--speedup", "20", "--max-time", "80", "--signing-key", str(key_file)],
-                 [gcs]) as served:
+    with serving([HOVER, "--speedup", "20", "--max-time", "80", "--signing-key", str(key_file),
+                  "--flavour", flavour], [gcs]) as served:
         beat = heartbeat(gcs)
         assert beat.get_msgbuf()[2] & M.MAVLINK_IFLAG_SIGNED  # incompat_flags: a signed frame
         assert command(gcs, M.MAV_CMD_COMPONENT_ARM_DISARM, 1, timeout_s=1.0) is None
@@ -139,10 +195,11 @@ def test_signing_drops_unsigned_and_replayed_commands(tmp_path, capsys):
 
 
 @pytest.fixture
-def garbage_target():
+def garbage_target(flavour):
     """A vehicle in a process of its own, stopped by SIGTERM after the test's examples."""
     gcs = station()
-    with serve_process(["--link", f"udpout:127.0.0.1:{port_of(gcs)}", "--speedup", "20"]) as process:
+    args = ["--link", f"udpout:127.0.0.1:{port_of(gcs)}", "--speedup", "20", "--flavour", flavour]
+    with serve_process(args) as process:
         heartbeat(gcs)
         yield gcs, process
     assert process.returncode == 143
@@ -167,6 +224,7 @@ def test_garbage_on_the_port_is_ignored_and_the_vehicle_answers(garbage_target, 
     assert process.poll() is None
 
 
+# PX4 only: the link under the flavours is one and the same.
 def test_a_tcpin_link_answers_its_client():
     listener = socket.socket()
     listener.bind(("127.0.0.1", 0))
