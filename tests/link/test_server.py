@@ -4,6 +4,7 @@ simulated clock, two clients at once, signing, garbage on the port. Each test ru
 
 from __future__ import annotations
 
+import math
 import socket
 import threading
 import time
@@ -37,6 +38,15 @@ def wait_for(conn, kind: str, timeout_s: float = 10.0, where=lambda msg: True):
         if msg is not None and where(msg):
             return msg
     return None
+
+
+def latest(conn, kind: str):
+    """The newest ``kind`` the vehicle has sent: the backlog read through (at 20x it outruns a
+    reader that sleeps), else the next one."""
+    newest = None
+    while (msg := conn.recv_match(type=kind, blocking=False)) is not None:
+        newest = msg
+    return newest or wait_for(conn, kind)
 
 
 def armed(conn) -> bool:
@@ -126,6 +136,38 @@ def test_modes_are_commanded_and_shown_in_the_flavours_numbers(flavour):
         ack = command(gcs, M.MAV_CMD_DO_SET_MODE, M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, *unknown)
         assert ack.result == M.MAV_RESULT_DENIED
         assert served.join(60.0) == 0  # landed and disarmed (--once)
+
+
+def test_sticks_fly_the_pilots_position_mode(flavour):
+    """MANUAL_CONTROL in PX4's POSCTL and in Copter's LOITER (its pilot position hold): full
+    forward stick flies the vehicle along its heading; without sticks it holds there."""
+    position_mode = (3, 0) if flavour == "px4" else (5, 0)
+    gcs = station()
+    args = [HOVER, "--speedup", "20", "--max-time", "150", "--flavour", flavour]
+    with serving(args, [gcs]) as served:
+        heartbeat(gcs)
+        assert command(gcs, M.MAV_CMD_SET_MESSAGE_INTERVAL, M.MAVLINK_MSG_ID_LOCAL_POSITION_NED,
+                       100_000).result == M.MAV_RESULT_ACCEPTED
+        assert command(gcs, M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
+        assert command(gcs, M.MAV_CMD_NAV_TAKEOFF, *[NAN] * 7).result == M.MAV_RESULT_ACCEPTED
+        assert wait_for(gcs, "LOCAL_POSITION_NED", 30.0, where=lambda m: m.z < -2.0) is not None
+        ack = command(gcs, M.MAV_CMD_DO_SET_MODE, M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, *position_mode)
+        assert ack.result == M.MAV_RESULT_ACCEPTED
+        heading = latest(gcs, "ATTITUDE").yaw
+        start = latest(gcs, "LOCAL_POSITION_NED")
+        until = time.monotonic() + 0.5  # 10 s of simulated time at 20x
+        while time.monotonic() < until:
+            gcs.mav.manual_control_send(1, 1000, 0, 500, 0, 0)  # full forward, mid throttle
+            time.sleep(0.005)
+        time.sleep(0.5)  # the stick timeout and the braking
+        end = latest(gcs, "LOCAL_POSITION_NED")
+        assert served.thread.is_alive()
+    assert served.join(30.0) == 0
+    north, east = end.x - start.x, end.y - start.y
+    along = north * math.cos(heading) + east * math.sin(heading)
+    across = -north * math.sin(heading) + east * math.cos(heading)
+    assert along > 20.0 and abs(across) < 0.1 * along, (along, across)
+    assert end.z < -1.0  # mid throttle: still in the air
 
 
 def test_message_rates_follow_the_simulated_clock_and_set_message_interval(flavour):

@@ -24,6 +24,7 @@ vehicle's own pace whatever the speedup was.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import select
 import struct
@@ -44,7 +45,7 @@ from smoothflight.link.setpoints import setpoint_from
 from smoothflight.link.statustext import StatusText
 from smoothflight.link.streams import DEFAULT_RATES_HZ, GPS_RAW_INT_HZ, Streams, Telemetry
 from smoothflight.mission import Home
-from smoothflight.sim.live import FlightMode, LandedState, LiveEvent, LiveVehicle
+from smoothflight.sim.live import FlightMode, LandedState, LiveEvent, LiveVehicle, Refused
 
 __all__ = ["CATCH_UP_S", "SETPOINT_LOSS_WALL_S", "STATUS_PERIOD_S", "Counts", "VehicleServer"]
 
@@ -100,6 +101,7 @@ class VehicleServer:
         ardupilot: bool = False,
     ) -> None:
         self.vehicle = vehicle
+        self.ardupilot = ardupilot
         if ardupilot:
             # Copter's GUIDED: no stream needed to enter it, setpoints flown only once its own
             # takeoff is done, and none lost: the last position is held.
@@ -294,6 +296,11 @@ class VehicleServer:
                 return neutral
             return max(low, min(1.0, value / STICK_FULL_SCALE))
 
+        if self.ardupilot and self.vehicle.flight_mode is FlightMode.LOITER:
+            # Copter's LOITER is the pilot's position hold: sticks fly it as PX4's POSCTL (refused
+            # only while the health monitor lands the vehicle, which the sticks must not stop).
+            with contextlib.suppress(Refused):
+                self.vehicle.pilot(FlightMode.POSCTL)
         self.vehicle.sticks(axis(msg.x, 0.0, -1.0), axis(msg.y, 0.0, -1.0), axis(msg.z, 0.5, 0.0),
                             axis(msg.r, 0.0, -1.0))
 
