@@ -23,6 +23,7 @@ from tests.link.station import free_udp_port, port_of, station
     (["--sysid", "256"], "--sysid: must be within 1 to 255"),
     (["--max-time", "-1"], "--max-time: must be finite and >= 0"),
     (["--log", "out.txt"], "--log: out.txt: the file must end in .csv or .npz"),
+    (["--flavour", "inav"], "--flavour: unknown value 'inav' (choose one of px4, ardupilot)"),
 ])
 def test_bad_options_are_one_line_and_exit_2(args, message, capsys):
     assert main(["serve", *args]) == 2

@@ -57,6 +57,8 @@ async def takeoff_and_land(url: str, fly_mavsdk) -> list[float]:
     return heights
 
 
+# PX4 only, as MAVSDK's Mission plugin is: it does not send ArduPilot's home as item 0, so on
+# ArduPilot its first item would be taken for home (the ArduPilot flight: test_flight_ardupilot.py).
 def test_mavsdk_flies_a_mission_then_takes_off_and_lands(tmp_path):
     port = free_udp_port()
     url = f"udpin://127.0.0.1:{port}"

@@ -1,5 +1,8 @@
 """The parameter micro-service on the real live vehicle, every message through pymavlink's
-MAVLink 2 packing and parsing: what a list shows, reads, sets that take effect, refusals."""
+MAVLink 2 packing and parsing: what a list shows, reads, sets that take effect, refusals.
+
+One flavour only: the service has none. Both of serve's flavours name the parameters as here
+(PX4's names and smoothflight's own); ArduPilot's names (WPNAV_SPEED, RTL_ALT) are not served."""
 
 from __future__ import annotations
 
