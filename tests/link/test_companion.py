@@ -94,7 +94,7 @@ def test_a_mission_is_flown_through_offboard_and_landed_by_the_autopilot(mission
     # PX4's rule: OFFBOARD asked only after a second of setpoints; arming after it.
     (asked_s, mode), *_ = _commands(autopilot, mavlink.MAV_CMD_DO_SET_MODE)
     assert (mode.param2, mode.param3) == (6, 0)
-    assert asked_s - setpoints[0][0] >= 1.0
+    assert round(asked_s - setpoints[0][0], 9) >= 1.0  # times are k × 0.02 s in floats
     (armed_s, _), = _commands(autopilot, mavlink.MAV_CMD_COMPONENT_ARM_DISARM)
     assert armed_s > asked_s
     # The hover over the takeoff point: the mission's (0, 0, alt 3) at home's local position.

@@ -170,6 +170,49 @@ def test_sticks_fly_the_pilots_position_mode(flavour):
     assert end.z < -1.0  # mid throttle: still in the air
 
 
+def test_a_silent_companion_costs_half_a_second_of_simulated_time_until_its_loss(flavour):
+    """In OFFBOARD (Copter: GUIDED) at 20x, setpoints silent for 0.3 s of wall clock (6 s of
+    simulated time) are waited for after 0.5 s of simulated time (COM_OF_LOSS_T) and the vehicle
+    stays in the mode; silent past 0.5 s in both clocks, PX4 leaves for AUTO.LOITER and Copter
+    stays in GUIDED, holding the last position (GUID_TIMEOUT)."""
+    px4 = flavour == "px4"
+    guided = custom_mode(6) if px4 else 4
+    gcs = station()
+    args = [HOVER, "--speedup", "20", "--max-time", "150", "--flavour", flavour]
+    with serving(args, [gcs]) as served:
+        heartbeat(gcs)
+        assert command(gcs, M.MAV_CMD_SET_MESSAGE_INTERVAL, M.MAVLINK_MSG_ID_LOCAL_POSITION_NED,
+                       100_000).result == M.MAV_RESULT_ACCEPTED
+        assert command(gcs, M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
+        assert command(gcs, M.MAV_CMD_NAV_TAKEOFF, *[NAN] * 7).result == M.MAV_RESULT_ACCEPTED
+        assert wait_for(gcs, "GLOBAL_POSITION_INT", 30.0, where=lambda m: m.relative_alt > 2400) is not None
+        here, yaw = latest(gcs, "LOCAL_POSITION_NED"), latest(gcs, "ATTITUDE").yaw
+
+        def stream(seconds: float) -> None:
+            until = time.monotonic() + seconds
+            while time.monotonic() < until:
+                gcs.mav.set_position_target_local_ned_send(
+                    0, 1, 1, M.MAV_FRAME_LOCAL_NED, 0x09C0, here.x, here.y, here.z, 0, 0, 0, 0, 0, 0, yaw, 0)
+                time.sleep(0.002)
+
+        stream(0.2)
+        mode = (6, 0) if px4 else (4, 0)
+        ack = command(gcs, M.MAV_CMD_DO_SET_MODE, M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, *mode)
+        assert ack.result == M.MAV_RESULT_ACCEPTED
+        stream(0.2)
+        before = latest(gcs, "ATTITUDE").time_boot_ms
+        time.sleep(0.3)
+        after = latest(gcs, "ATTITUDE").time_boot_ms
+        stream(0.2)
+        assert latest(gcs, "HEARTBEAT").custom_mode == guided
+        assert (after - before) * 1e-3 < 1.0  # 0.5 s, a stream period and a tick or two
+        time.sleep(1.0)
+        gone = custom_mode(4, 3) if px4 else guided
+        assert latest(gcs, "HEARTBEAT").custom_mode == gone
+        assert served.thread.is_alive()
+    assert served.join(30.0) == 0
+
+
 def test_message_rates_follow_the_simulated_clock_and_set_message_interval(flavour):
     gcs = station()
     with serving(["--speedup", "20", "--max-time", "60", "--flavour", flavour], [gcs]) as served:

@@ -46,12 +46,13 @@ from smoothflight.link.statustext import StatusText
 from smoothflight.link.streams import DEFAULT_RATES_HZ, GPS_RAW_INT_HZ, Streams, Telemetry
 from smoothflight.mission import Home
 from smoothflight.sim.live import FlightMode, LandedState, LiveEvent, LiveVehicle, Refused
+from smoothflight.sim.live_offboard import OFFBOARD_LOSS_S
 
 __all__ = ["CATCH_UP_S", "SETPOINT_LOSS_WALL_S", "STATUS_PERIOD_S", "Counts", "VehicleServer"]
 
-SETPOINT_LOSS_WALL_S = 0.25
-"""Wall-clock seconds without a setpoint before OFFBOARD counts them lost (beside the simulated
-COM_OF_LOSS_T)."""
+SETPOINT_LOSS_WALL_S = OFFBOARD_LOSS_S
+"""Wall-clock seconds without a setpoint before OFFBOARD counts them lost, beside the simulated
+COM_OF_LOSS_T: at any speedup a companion has PX4's 0.5 s of real time to answer."""
 CATCH_UP_S = 0.1
 """Simulated seconds a paced vehicle may fall behind its wall-clock schedule and still catch up;
 further behind (a process starved for a while), the schedule restarts from now."""
@@ -275,8 +276,23 @@ class VehicleServer:
                 self._setpoint_refusals.add(setpoint)
                 self.statustext(setpoint, m.MAV_SEVERITY_WARNING)
             return
+        taken = self.vehicle.setpoints.last
         self.vehicle.setpoint(setpoint)
-        self._setpoint_wall_s = time.monotonic()
+        if self.vehicle.setpoints.last is not taken:  # ArduPilot drops those before its takeoff
+            self._setpoint_wall_s = time.monotonic()
+
+    def _await_setpoint(self) -> None:
+        """In OFFBOARD (GUIDED), once the newest setpoint is OFFBOARD_LOSS_S of simulated time old,
+        wait for the next one until SETPOINT_LOSS_WALL_S of wall clock has passed since it came: a
+        vehicle simulated faster than real time would otherwise fly on for seconds of simulated
+        time on a setpoint whose successor a descheduled companion has not sent yet."""
+        v = self.vehicle
+        while v.flight_mode is FlightMode.OFFBOARD and v.setpoints.age_s(v.time_s) >= OFFBOARD_LOSS_S:
+            left = self._setpoint_wall_s + SETPOINT_LOSS_WALL_S - time.monotonic()
+            if left <= 0.0:
+                return
+            select.select([link.connection.fd for link in self.links], [], [], left)
+            self.poll()
 
     def _watch_setpoints(self) -> None:
         """PX4's COM_OF_LOSS_T on the simulated clock, and not before SETPOINT_LOSS_WALL_S of wall
@@ -354,6 +370,7 @@ class VehicleServer:
         next_second = time.monotonic() + STATUS_PERIOD_S
         next_poll = 0.0
         while True:
+            self._await_setpoint()
             self.tick(1 if period > 0.0 else self._quiet_ticks(max_time_s))
             if once and self.finished_flight():
                 return "lost" if self.vehicle.lost else "landed"
