@@ -143,7 +143,7 @@ def test_sticks_fly_the_pilots_position_mode(flavour):
     forward stick flies the vehicle along its heading; without sticks it holds there."""
     position_mode = (3, 0) if flavour == "px4" else (5, 0)
     gcs = station()
-    args = [HOVER, "--speedup", "20", "--max-time", "150", "--flavour", flavour]
+    args = [HOVER, "--speedup", "20", "--max-time", "100", "--flavour", flavour]
     with serving(args, [gcs]) as served:
         heartbeat(gcs)
         assert command(gcs, M.MAV_CMD_SET_MESSAGE_INTERVAL, M.MAVLINK_MSG_ID_LOCAL_POSITION_NED,
@@ -178,7 +178,7 @@ def test_a_silent_companion_costs_half_a_second_of_simulated_time_until_its_loss
     px4 = flavour == "px4"
     guided = custom_mode(6) if px4 else 4
     gcs = station()
-    args = [HOVER, "--speedup", "20", "--max-time", "150", "--flavour", flavour]
+    args = [HOVER, "--speedup", "20", "--max-time", "100", "--flavour", flavour]
     with serving(args, [gcs]) as served:
         heartbeat(gcs)
         assert command(gcs, M.MAV_CMD_SET_MESSAGE_INTERVAL, M.MAVLINK_MSG_ID_LOCAL_POSITION_NED,
