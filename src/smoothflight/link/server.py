@@ -9,7 +9,9 @@ for the tick's wall-clock deadline, so a command is answered within that wait. A
 its deadline is counted as missed and the loop carries on from where the schedule is (it does
 not skip simulated time); a vehicle more than CATCH_UP_S of simulated time behind restarts its
 schedule from now instead of running flat out to catch up, which a companion paced by the
-vehicle's clock could not follow.
+vehicle's clock could not follow. For the same companion, in OFFBOARD (GUIDED) a setpoint
+OFFBOARD_LOSS_S old is not flown past until SETPOINT_LOSS_WALL_S of wall clock has passed without
+the next one.
 
 A peer's message is dispatched only when it is whole and valid: garbage, bad CRCs and (with a
 signing key) unsigned, wrongly signed or replayed messages are dropped by pymavlink's parser and
@@ -314,7 +316,7 @@ class VehicleServer:
 
         if self.ardupilot and self.vehicle.flight_mode is FlightMode.LOITER:
             # Copter's LOITER is the pilot's position hold: sticks fly it as PX4's POSCTL (refused
-            # only while the health monitor lands the vehicle, which the sticks must not stop).
+            # on the skids or while the health monitor lands the vehicle: the sticks change nothing).
             with contextlib.suppress(Refused):
                 self.vehicle.pilot(FlightMode.POSCTL)
         self.vehicle.sticks(axis(msg.x, 0.0, -1.0), axis(msg.y, 0.0, -1.0), axis(msg.z, 0.5, 0.0),
