@@ -26,6 +26,7 @@ from tests.link.station import free_udp_port, port_of, station
     (["--sensor-outage", "sensor=gps,t=x"], "--sensor-outage: t must be a number, got 'x'"),
     (["--sensor-outage", "sensor=mag,t=0.5", "--estimator", "ekf"],
      "estimator: a mag outage at 0.5 s starts"),
+    (["--flavour", "inav"], "--flavour: unknown value 'inav' (choose one of px4, ardupilot)"),
 ])
 def test_bad_options_are_one_line_and_exit_2(args, message, capsys):
     assert main(["serve", *args]) == 2

@@ -9,7 +9,11 @@ every link. The links are polled without blocking: at ``--speedup max`` after ea
 and at least once a millisecond, paced (real time or N× faster) in the wait for the tick's
 wall-clock deadline, so a command is answered within that wait. A tick that ends after its
 deadline is counted as missed and the loop carries on from where the schedule is (it does not
-skip simulated time). Packets are batched per datagram (links.py) and written before every
+skip simulated time); a vehicle more than CATCH_UP_S of simulated time behind restarts its
+schedule from now instead of running flat out to catch up, which a companion paced by the
+vehicle's clock could not follow. For the same companion, in OFFBOARD (GUIDED) a setpoint
+OFFBOARD_LOSS_S old is not flown past until SETPOINT_LOSS_WALL_S of wall clock has passed without
+the next one. Packets are batched per datagram (links.py) and written before every
 wall-clock wait, after every poll and at exit.
 
 A peer's message is dispatched only when it is whole and valid: garbage, bad CRCs and (with a
@@ -25,6 +29,7 @@ vehicle's own pace whatever the speedup was.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import select
 import struct
@@ -45,13 +50,17 @@ from smoothflight.link.setpoints import setpoint_from
 from smoothflight.link.statustext import StatusText
 from smoothflight.link.streams import DEFAULT_RATES_HZ, Streams, Telemetry
 from smoothflight.mission import Home
-from smoothflight.sim.live import FlightMode, LandedState, LiveEvent, LiveVehicle
+from smoothflight.sim.live import FlightMode, LandedState, LiveEvent, LiveVehicle, Refused
+from smoothflight.sim.live_offboard import OFFBOARD_LOSS_S
 
-__all__ = ["SETPOINT_LOSS_WALL_S", "STATUS_PERIOD_S", "Counts", "VehicleServer"]
+__all__ = ["CATCH_UP_S", "SETPOINT_LOSS_WALL_S", "STATUS_PERIOD_S", "Counts", "VehicleServer"]
 
-SETPOINT_LOSS_WALL_S = 0.25
-"""Wall-clock seconds without a setpoint before OFFBOARD counts them lost (beside the simulated
-COM_OF_LOSS_T)."""
+SETPOINT_LOSS_WALL_S = OFFBOARD_LOSS_S
+"""Wall-clock seconds without a setpoint before OFFBOARD counts them lost, beside the simulated
+COM_OF_LOSS_T: at any speedup a companion has PX4's 0.5 s of real time to answer."""
+CATCH_UP_S = 0.1
+"""Simulated seconds a paced vehicle may fall behind its wall-clock schedule and still catch up;
+further behind (a process starved for a while), the schedule restarts from now."""
 STATUS_PERIOD_S = 1.0
 """Wall-clock seconds between two status lines (and two checks for silent clients)."""
 
@@ -105,6 +114,7 @@ class VehicleServer:
         ardupilot: bool = False,
     ) -> None:
         self.vehicle = vehicle
+        self.ardupilot = ardupilot
         if ardupilot:
             # Copter's GUIDED: no stream needed to enter it, setpoints flown only once its own
             # takeoff is done, and none lost: the last position is held.
@@ -302,8 +312,23 @@ class VehicleServer:
                 self._setpoint_refusals.add(setpoint)
                 self.statustext(setpoint, m.MAV_SEVERITY_WARNING)
             return
+        taken = self.vehicle.setpoints.last
         self.vehicle.setpoint(setpoint)
-        self._setpoint_wall_s = time.monotonic()
+        if self.vehicle.setpoints.last is not taken:  # ArduPilot drops those before its takeoff
+            self._setpoint_wall_s = time.monotonic()
+
+    def _await_setpoint(self) -> None:
+        """In OFFBOARD (GUIDED), once the newest setpoint is OFFBOARD_LOSS_S of simulated time old,
+        wait for the next one until SETPOINT_LOSS_WALL_S of wall clock has passed since it came: a
+        vehicle simulated faster than real time would otherwise fly on for seconds of simulated
+        time on a setpoint whose successor a descheduled companion has not sent yet."""
+        v = self.vehicle
+        while v.flight_mode is FlightMode.OFFBOARD and v.setpoints.age_s(v.time_s) >= OFFBOARD_LOSS_S:
+            left = self._setpoint_wall_s + SETPOINT_LOSS_WALL_S - time.monotonic()
+            if left <= 0.0:
+                return
+            select.select([link.connection.fd for link in self.links], [], [], left)
+            self.poll()
 
     def _watch_setpoints(self) -> None:
         """PX4's COM_OF_LOSS_T on the simulated clock, and not before SETPOINT_LOSS_WALL_S of wall
@@ -323,6 +348,11 @@ class VehicleServer:
                 return neutral
             return max(low, min(1.0, value / STICK_FULL_SCALE))
 
+        if self.ardupilot and self.vehicle.flight_mode is FlightMode.LOITER:
+            # Copter's LOITER is the pilot's position hold: sticks fly it as PX4's POSCTL (refused
+            # on the skids or while the health monitor lands the vehicle: the sticks change nothing).
+            with contextlib.suppress(Refused):
+                self.vehicle.pilot(FlightMode.POSCTL)
         self.vehicle.sticks(axis(msg.x, 0.0, -1.0), axis(msg.y, 0.0, -1.0), axis(msg.z, 0.5, 0.0),
                             axis(msg.r, 0.0, -1.0))
 
@@ -377,11 +407,13 @@ class VehicleServer:
 
     def _run(self, once: bool, max_time_s: float, stop: Callable[[], str]) -> str:
         period = 0.0 if self.speedup is None else self.vehicle.ts / self.speedup
+        catch_up_wall_s = CATCH_UP_S * period / self.vehicle.ts
         wall0 = time.perf_counter()
         next_second = time.monotonic() + STATUS_PERIOD_S
         next_poll = 0.0
         while True:
             ticks = self.counts.ticks
+            self._await_setpoint()
             self.tick(1 if period > 0.0 else self._quiet_ticks(max_time_s))
             if once and self.finished_flight():
                 return "lost" if self.vehicle.lost else "landed"
@@ -394,6 +426,8 @@ class VehicleServer:
                 if late > 0.0:
                     self.counts.missed_deadlines += 1
                     self.counts.worst_late_ms = max(self.counts.worst_late_ms, 1000.0 * late)
+                    if late > catch_up_wall_s:
+                        wall0 += late
                     self.poll()
                 else:
                     self._wait_until(deadline)
