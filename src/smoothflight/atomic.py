@@ -18,7 +18,8 @@ from typing import IO
 from smoothflight.errors import OutputError
 
 
-def _require_parent(target: Path) -> None:
+def require_parent(target: Path) -> None:
+    """Refuse an output ``target`` (file or folder) whose folder does not exist or is no folder."""
     folder = target.parent
     if not folder.is_dir():
         what = "is not a folder" if folder.exists() else "does not exist"
@@ -28,7 +29,7 @@ def _require_parent(target: Path) -> None:
 def require_folder(path: str | Path) -> None:
     """Refuse an output file ``path`` whose folder does not exist (or is no folder), or that is a folder."""
     target = Path(path)
-    _require_parent(target)
+    require_parent(target)
     if target.is_dir():
         raise OutputError(str(target), f"cannot write: {os.strerror(errno.EISDIR)}")
 
@@ -36,7 +37,7 @@ def require_folder(path: str | Path) -> None:
 def output_folder(path: str | Path) -> Path:
     """The output folder ``path``, created if it is new; its parent must exist, as a file's folder must."""
     folder = Path(path)
-    _require_parent(folder)
+    require_parent(folder)
     try:
         folder.mkdir(exist_ok=True)
     except OSError as error:

@@ -42,6 +42,15 @@ def test_bad_options_are_refused_in_one_line_with_exit_2(tmp_path, capsys, words
     assert not out.exists()
 
 
+def test_an_output_folder_in_a_missing_folder_is_refused_before_anything_runs(tmp_path, capsys):
+    out = tmp_path / "out" / "mc"
+    code = main(["montecarlo", HOVER, "--runs", "2", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err == f"smoothflight montecarlo: error: {out}: cannot write: the folder {out.parent} does not exist\n"
+    assert list(tmp_path.iterdir()) == []
+
+
 def _row(path: Path, run: str) -> dict[str, str]:
     with path.open(newline="") as handle:
         return next(row for row in csv.DictReader(handle) if row["run"] == run)

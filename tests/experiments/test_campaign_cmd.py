@@ -85,3 +85,11 @@ def test_refusals_are_one_line_and_exit_2(tmp_path, capsys, argv, message):
     assert code == 2
     assert err.count("\n") == 1 and message in err and "Traceback" not in err
     assert not (tmp_path / "out" / "metrics.csv").exists()
+
+
+def test_an_output_folder_in_a_missing_folder_is_refused_in_one_line(tmp_path, capsys):
+    out = tmp_path / "out" / "campaign"
+    assert main(["campaign", "--suite", "quick", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err == f"smoothflight campaign: error: {out}: cannot write: the folder {out.parent} does not exist\n"
+    assert list(tmp_path.iterdir()) == []

@@ -8,6 +8,7 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from smoothflight.atomic import require_parent
 from smoothflight.cli.smoothing_args import (
     add_ends_argument,
     add_variant_arguments,
@@ -85,6 +86,8 @@ def require_dask() -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    # Before the imports below, which may compile for half a minute on a first run.
+    require_parent(Path(args.out))
     from smoothflight.experiments.campaign import CampaignOptions, run_campaign
     from smoothflight.experiments.runner import DaskCluster, LocalPool, default_workers
     from smoothflight.experiments.scenarios import default_examples_dir, suite_by_name

@@ -12,6 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from smoothflight.atomic import require_parent
 from smoothflight.cli.campaign_cmd import require_dask
 from smoothflight.cli.fault_args import parse_gust, parse_turbulence
 from smoothflight.cli.mission_args import add_mission_arguments, load_for_flight
@@ -103,6 +104,8 @@ def _configs(names: list[str]) -> tuple[str, ...]:
 
 
 def run(args: argparse.Namespace) -> int:
+    # Before the imports below, which may compile for half a minute on a first run.
+    require_parent(Path(args.out))
     from smoothflight.experiments.montecarlo import MonteCarloOptions, run_montecarlo
     from smoothflight.experiments.runner import DaskCluster, LocalPool, default_workers
     from smoothflight.experiments.summary import completion_interval
