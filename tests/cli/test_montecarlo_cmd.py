@@ -47,7 +47,8 @@ def test_an_output_folder_in_a_missing_folder_is_refused_before_anything_runs(tm
     code = main(["montecarlo", HOVER, "--runs", "2", "--out", str(out)])
     err = capsys.readouterr().err
     assert code == 2
-    assert err == f"smoothflight montecarlo: error: {out}: cannot write: the folder {out.parent} does not exist\n"
+    reason = f"cannot write: the folder {out.parent} does not exist"
+    assert err == f"smoothflight montecarlo: error: {out}: {reason}\n"
     assert list(tmp_path.iterdir()) == []
 
 

@@ -91,5 +91,6 @@ def test_an_output_folder_in_a_missing_folder_is_refused_in_one_line(tmp_path, c
     out = tmp_path / "out" / "campaign"
     assert main(["campaign", "--suite", "quick", "--out", str(out)]) == 2
     err = capsys.readouterr().err
-    assert err == f"smoothflight campaign: error: {out}: cannot write: the folder {out.parent} does not exist\n"
+    reason = f"cannot write: the folder {out.parent} does not exist"
+    assert err == f"smoothflight campaign: error: {out}: {reason}\n"
     assert list(tmp_path.iterdir()) == []
