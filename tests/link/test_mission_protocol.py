@@ -576,7 +576,8 @@ def test_clear_all_and_an_empty_upload_clear_the_mission(client, vehicle, flown)
         [(0, 16, 0, *lat_lon(0.0, 0.0))] if client.first else []
     )
     current = wire(client.protocol.current(), VEHICLE)
-    assert (current.total, current.mission_state) == (0, mavlink2.MISSION_STATE_NO_MISSION)
+    # No mission: total is UINT16_MAX (the message's definition; 0 would mean "not supported").
+    assert (current.total, current.mission_state) == (65535, mavlink2.MISSION_STATE_NO_MISSION)
 
 
 def test_messages_for_another_vehicle_are_not_answered(client):

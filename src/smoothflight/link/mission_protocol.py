@@ -34,6 +34,7 @@ __all__ = [
     "ITEM_RETRIES",
     "ITEM_TIMEOUT_S",
     "MAX_ITEMS",
+    "NO_MISSION_TOTAL",
     "MissionProtocol",
     "MissionVehicle",
     "StoredItem",
@@ -51,6 +52,9 @@ ITEM_RETRIES = 5
 
 MAX_ITEMS = 1000
 """Longest list the vehicle stores; a longer MISSION_COUNT is answered MAV_MISSION_NO_SPACE."""
+
+NO_MISSION_TOTAL = 65535
+"""MISSION_CURRENT.total when the vehicle has no mission (UINT16_MAX, as the message defines)."""
 
 SOURCE = "mission upload"
 """How refusals name what they refuse: 'mission upload: item 3: <rule>'."""
@@ -317,10 +321,12 @@ class MissionProtocol:
 
     def current(self) -> mavlink2.MAVLink_mission_current_message:
         """MISSION_CURRENT: the item being flown to, the number of items (a home kept as item 0
-        left out, as the message defines it) and the mission state."""
+        left out, as the message defines it; UINT16_MAX with no mission, since 0 would mean the
+        count is not supported) and the mission state."""
         stored = self._vehicle_stored()
         if stored is None:
-            return mavlink2.MAVLink_mission_current_message(0, 0, mavlink2.MISSION_STATE_NO_MISSION)
+            no_mission = mavlink2.MISSION_STATE_NO_MISSION
+            return mavlink2.MAVLink_mission_current_message(0, NO_MISSION_TOTAL, no_mission)
         total = len(stored.items) - (1 if self.home_item else 0)
         seq = self._current_seq(stored)
         if self.vehicle.flight_mode.name == "MISSION":
