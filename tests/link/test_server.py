@@ -59,6 +59,15 @@ def armed(conn) -> bool:
 AUTOPILOTS = {"px4": M.MAV_AUTOPILOT_PX4, "ardupilot": M.MAV_AUTOPILOT_ARDUPILOTMEGA}
 
 
+def take_off_at_10_hz(conn) -> None:
+    """LOCAL_POSITION_NED at 10 Hz, then arm and take off to MIS_TAKEOFF_ALT, each acknowledged."""
+    heartbeat(conn)
+    assert command(conn, M.MAV_CMD_SET_MESSAGE_INTERVAL, M.MAVLINK_MSG_ID_LOCAL_POSITION_NED,
+                   100_000).result == M.MAV_RESULT_ACCEPTED
+    assert command(conn, M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
+    assert command(conn, M.MAV_CMD_NAV_TAKEOFF, *[NAN] * 7).result == M.MAV_RESULT_ACCEPTED
+
+
 def test_commands_are_acked_as_the_autopilot_does(flavour):
     gcs = station()
     with serving([HOVER, "--speedup", "20", "--max-time", "200", "--flavour", flavour], [gcs]) as served:
@@ -145,11 +154,7 @@ def test_sticks_fly_the_pilots_position_mode(flavour):
     gcs = station()
     args = [HOVER, "--speedup", "20", "--max-time", "100", "--flavour", flavour]
     with serving(args, [gcs]) as served:
-        heartbeat(gcs)
-        assert command(gcs, M.MAV_CMD_SET_MESSAGE_INTERVAL, M.MAVLINK_MSG_ID_LOCAL_POSITION_NED,
-                       100_000).result == M.MAV_RESULT_ACCEPTED
-        assert command(gcs, M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
-        assert command(gcs, M.MAV_CMD_NAV_TAKEOFF, *[NAN] * 7).result == M.MAV_RESULT_ACCEPTED
+        take_off_at_10_hz(gcs)
         assert wait_for(gcs, "LOCAL_POSITION_NED", 30.0, where=lambda m: m.z < -2.0) is not None
         ack = command(gcs, M.MAV_CMD_DO_SET_MODE, M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, *position_mode)
         assert ack.result == M.MAV_RESULT_ACCEPTED
@@ -180,11 +185,7 @@ def test_a_silent_companion_costs_half_a_second_of_simulated_time_until_its_loss
     gcs = station()
     args = [HOVER, "--speedup", "20", "--max-time", "100", "--flavour", flavour]
     with serving(args, [gcs]) as served:
-        heartbeat(gcs)
-        assert command(gcs, M.MAV_CMD_SET_MESSAGE_INTERVAL, M.MAVLINK_MSG_ID_LOCAL_POSITION_NED,
-                       100_000).result == M.MAV_RESULT_ACCEPTED
-        assert command(gcs, M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
-        assert command(gcs, M.MAV_CMD_NAV_TAKEOFF, *[NAN] * 7).result == M.MAV_RESULT_ACCEPTED
+        take_off_at_10_hz(gcs)
         assert wait_for(gcs, "GLOBAL_POSITION_INT", 30.0, where=lambda m: m.relative_alt > 2400) is not None
         here, yaw = latest(gcs, "LOCAL_POSITION_NED"), latest(gcs, "ATTITUDE").yaw
 

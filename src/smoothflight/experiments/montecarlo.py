@@ -246,18 +246,19 @@ def replay_command(options: MonteCarloOptions, study: Study, result: McResult, o
         words += ["--estimator", options.estimator]
     perturbed = study.perturbed[result.run]
     note = f"drawn for run {result.run} (seed {result.seed}): " + ", ".join(i.text for i in options.vary)
+    def drawn(kind: str, text: str) -> str:
+        path = output_folder(out / "replay") / f"run-{result.run}.{kind}.yaml"
+        atomic_write_text(path, text)
+        return str(path)
+
     if perturbed.params is not None:
-        path = output_folder(out / "replay") / f"run-{result.run}.params.yaml"
-        atomic_write_text(path, params_yaml(perturbed.params, note))
-        words += ["--params", str(path)]
+        words += ["--params", drawn("params", params_yaml(perturbed.params, note))]
     elif options.params_path is not None:
         words += ["--params", options.params_path]
     if options.gains_path is not None:
         words += ["--gains", options.gains_path]
     if perturbed.sensors is not None:
-        path = output_folder(out / "replay") / f"run-{result.run}.sensors.yaml"
-        atomic_write_text(path, sensors_yaml(perturbed.sensors, note))
-        words += ["--sensors", str(path)]
+        words += ["--sensors", drawn("sensors", sensors_yaml(perturbed.sensors, note))]
     elif options.sensors_path is not None:
         words += ["--sensors", options.sensors_path]
     return shlex.join(words)

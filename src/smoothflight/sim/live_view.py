@@ -103,9 +103,9 @@ class VehicleView:
         self._plan: Plan | None = None
         self._current = 0
         self._hold: Reference | None = None
+        """The external reference of a hold or of POSCTL, None while the FSM's own is flown."""
         self._offboard = False
         """OFFBOARD (GUIDED) is on: streamed setpoints are flown (sim/live_offboard.py)."""
-        """The external reference of a hold or of POSCTL, None while the FSM's own is flown."""
         self._pilot_mode: FlightMode | None = None
         self.lost = ""
         """"" or why the flight was lost (the vehicle stopped, commands that fly refused)."""

@@ -58,28 +58,26 @@ class Metrics:
         return math.sqrt(self.E["x"] ** 2 + self.E["y"] ** 2 + self.E["z"] ** 2)
 
 
-def ned_velocity(u, v, w, phi, theta, psi) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Body velocity rotated to NED by the Z-Y-X Euler angles (ψ, θ, φ): (v_n, v_e, v_d)."""
-    cf, sf = np.cos(phi), np.sin(phi)
-    ct, st = np.cos(theta), np.sin(theta)
-    cp, sp = np.cos(psi), np.sin(psi)
+def _rotated(u, v, w, cf, sf, ct, st, cp, sp):
+    """(u, v, w) rotated to NED by the Z-Y-X Euler angles' cosines and sines (c/s of φ, θ, ψ)."""
     v_n = ct * cp * u + (sf * st * cp - cf * sp) * v + (cf * st * cp + sf * sp) * w
     v_e = ct * sp * u + (sf * st * sp + cf * cp) * v + (cf * st * sp - sf * cp) * w
     v_d = -st * u + sf * ct * v + cf * ct * w
     return v_n, v_e, v_d
+
+
+def ned_velocity(u, v, w, phi, theta, psi) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Body velocity rotated to NED by the Z-Y-X Euler angles (ψ, θ, φ): (v_n, v_e, v_d)."""
+    return _rotated(u, v, w, np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta), np.cos(psi), np.sin(psi))
 
 
 def ned_velocity_at(
     u: float, v: float, w: float, phi: float, theta: float, psi: float
 ) -> tuple[float, float, float]:
     """:func:`ned_velocity` of one state, in floats (telemetry at stream rates: no arrays)."""
-    cf, sf = math.cos(phi), math.sin(phi)
-    ct, st = math.cos(theta), math.sin(theta)
-    cp, sp = math.cos(psi), math.sin(psi)
-    v_n = ct * cp * u + (sf * st * cp - cf * sp) * v + (cf * st * cp + sf * sp) * w
-    v_e = ct * sp * u + (sf * st * sp + cf * cp) * v + (cf * st * sp - sf * cp) * w
-    v_d = -st * u + sf * ct * v + cf * ct * w
-    return v_n, v_e, v_d
+    return _rotated(
+        u, v, w, math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(psi), math.sin(psi)
+    )
 
 
 def flight_samples(log: FlightLog) -> np.ndarray:
